@@ -1,0 +1,6 @@
+//! gyro-sim: simulation and analysis of the gyroscopic wave-energy harvester.
+//!
+//! It runs the equations of motion that `cargo xtask gen` writes into
+//! `src/generated/`, and never derives anything at run time.
+
+pub mod model;
