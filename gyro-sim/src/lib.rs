@@ -3,4 +3,8 @@
 //! It runs the equations of motion that `cargo xtask gen` writes into
 //! `src/generated/`, and never derives anything at run time.
 
+pub mod excitation;
+pub mod handwritten;
+pub mod integrate;
 pub mod model;
+pub mod pto;
