@@ -1,6 +1,24 @@
 //! model-spec: the body/frame description of a gyroscopic harvester (TOML), parsed and
 //! validated. The schema is `shared/design.md` §6; its field names are an interface.
+//!
+//! Entry points: [`Spec::from_toml_str`], [`Spec::from_path`], [`Spec::default_spec`],
+//! [`Spec::validate`] and [`Spec::to_toml_string`]. Every failure is a [`SpecError`]
+//! naming the file, line and column, the field path (`body[2].inertia`: 0-based body
+//! indices, like TOML arrays) and what was expected and found.
 
+mod error;
+mod load;
+mod location;
+mod read;
 mod spec;
+mod validate;
 
+pub use error::{SpecError, SpecErrorKind};
+pub use location::Position;
 pub use spec::{Body, EulerSequence, Gimbal, ModelSection, Platform, Pto, Spec, Spin};
+
+/// Where the default spec lives, relative to the workspace root.
+pub const DEFAULT_SPEC_PATH: &str = "model-spec/specs/horizontal-flywheel.toml";
+
+/// The default spec's text, embedded so tools work without the source tree.
+pub const DEFAULT_SPEC_TOML: &str = include_str!("../specs/horizontal-flywheel.toml");

@@ -1,0 +1,249 @@
+//! The one error type of the crate: where in which file, which field, and what was wrong.
+
+use std::fmt;
+
+use crate::location::Position;
+
+/// Why a spec was rejected, and where.
+///
+/// Rendered (`Display`) as `origin:line:column: path: message`, e.g.
+/// `model-spec/specs/x.toml:12:11: body[2].inertia: expected principal inertias satisfying
+/// the triangle inequality (each ≤ the sum of the other two), found [1, 1, 5]`. The parts
+/// that do not apply are left out: an unreadable file has no position and no field path.
+///
+/// `path` names the field the way a TOML reader would look it up: `gimbal.axis`,
+/// `body[2].inertia`, `body[0].spin.axis`, `gimbal.r0[1]` for one component. Indices are
+/// 0-based, like TOML arrays: `body[0]` is the first `[[body]]` of the file.
+///
+/// The parts are behind accessors, and boxed, so that `Result<_, SpecError>` stays one
+/// pointer wide however many details the kinds grow.
+#[derive(Debug)]
+pub struct SpecError(Box<Inner>);
+
+#[derive(Debug)]
+struct Inner {
+    origin: String,
+    position: Option<Position>,
+    path: String,
+    kind: SpecErrorKind,
+}
+
+impl SpecError {
+    pub(crate) fn new(
+        origin: &str,
+        position: Option<Position>,
+        path: &str,
+        kind: SpecErrorKind,
+    ) -> SpecError {
+        SpecError(Box::new(Inner {
+            origin: origin.to_owned(),
+            position,
+            path: path.to_owned(),
+            kind,
+        }))
+    }
+
+    /// The file name (or the name the caller gave an in-memory source).
+    pub fn origin(&self) -> &str {
+        &self.0.origin
+    }
+
+    /// 1-based line and column of the offending key or value; `None` when there is no
+    /// source text to point into (an unreadable file, a spec built in code).
+    pub fn position(&self) -> Option<Position> {
+        self.0.position
+    }
+
+    /// 1-based line, when there is a position.
+    pub fn line(&self) -> Option<usize> {
+        self.0.position.map(|p| p.line)
+    }
+
+    /// 1-based column (in characters), when there is a position.
+    pub fn column(&self) -> Option<usize> {
+        self.0.position.map(|p| p.column)
+    }
+
+    /// The field path (see the type docs); empty when the error concerns the whole file.
+    pub fn path(&self) -> &str {
+        &self.0.path
+    }
+
+    /// What was wrong.
+    pub fn kind(&self) -> &SpecErrorKind {
+        &self.0.kind
+    }
+}
+
+// No `source()`: the rendered message already contains the kind's text, and a reporter that
+// walks the chain would print it twice.
+impl std::error::Error for SpecError {}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.0;
+        write!(f, "{}", e.origin)?;
+        if let Some(Position { line, column }) = e.position {
+            write!(f, ":{line}:{column}")?;
+        }
+        if !e.path.is_empty() {
+            write!(f, ": {}", e.path)?;
+        }
+        write!(f, ": {}", e.kind)
+    }
+}
+
+/// The distinct ways a spec can be wrong. Each message reads "expected …, found …".
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SpecErrorKind {
+    /// The file could not be read.
+    #[error("expected a readable spec file, found an I/O error: {source}")]
+    Io {
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The text is not valid TOML.
+    #[error("expected valid TOML, found a syntax error: {message}{}", snippet_suffix(.snippet))]
+    Syntax {
+        /// The TOML parser's description.
+        message: String,
+        /// The offending source text, when it is short and on one line.
+        snippet: Option<String>,
+    },
+
+    /// A key the schema does not have.
+    #[error("expected one of {}, found unknown field `{field}`{}",
+        backticked(.expected), suggestion_suffix(.suggestion))]
+    UnknownField {
+        field: String,
+        /// The closest valid name, when one is close enough to be a likely typo.
+        suggestion: Option<&'static str>,
+        /// All valid names at that place.
+        expected: &'static [&'static str],
+    },
+
+    /// A required key is absent. The position is that of the enclosing table.
+    #[error("expected field `{field}` ({expected}), found no such field")]
+    MissingField {
+        field: &'static str,
+        expected: &'static str,
+    },
+
+    /// A value of the wrong TOML type.
+    #[error("expected {expected}, found {found}")]
+    WrongType {
+        expected: &'static str,
+        /// A description of what was there, e.g. `a string "abc"`.
+        found: String,
+    },
+
+    /// An array with the wrong number of elements.
+    #[error("expected an array of {expected} numbers, found an array of {found}")]
+    ArrayLength { expected: usize, found: usize },
+
+    /// A string that is not one of the allowed words (e.g. the Euler sequence).
+    #[error("expected one of {}, found \"{found}\"", quoted(.expected))]
+    UnknownVariant {
+        found: String,
+        expected: &'static [&'static str],
+    },
+
+    /// NaN or ±infinity where a finite number is needed.
+    #[error("expected a finite number, found {}", num(*.found))]
+    NotFinite { found: f64 },
+
+    /// Zero or negative where only positive values make sense (mass, inertia, gravity).
+    #[error("expected a positive number, found {}", num(*.found))]
+    NotPositive { found: f64 },
+
+    /// Negative where only values ≥ 0 make sense (friction, damping).
+    #[error("expected a number ≥ 0, found {}", num(*.found))]
+    Negative { found: f64 },
+
+    /// Principal inertias that no rigid body can have.
+    #[error(
+        "expected principal inertias satisfying the triangle inequality \
+         (each ≤ the sum of the other two), found {}",
+        vec3(.found)
+    )]
+    TriangleInequality { found: [f64; 3] },
+
+    /// An axis whose length is not 1 within 1e-9.
+    #[error("expected a unit vector (length 1 within 1e-9), found {} of length {}",
+        vec3(.found), num(*.length))]
+    NotUnit { found: [f64; 3], length: f64 },
+
+    /// `spin.rate = 0`.
+    #[error(
+        "expected a non-zero spin rate, found 0 \
+         (leave `spin` out for a body that does not spin)"
+    )]
+    ZeroSpinRate,
+
+    /// A spinning body whose inertia is not axisymmetric about its spin axis.
+    #[error(
+        "expected a principal inertia axisymmetric about the spin axis {} \
+         (diag(I) = λt·1 + (λa − λt)·u uᵀ within 1e-9 relative), found {}; \
+         a spinning body that is not axisymmetric is not supported: its inertia in gimbal axes \
+         would change with the spin angle, so the single-DoF model with constant inertia \
+         would be wrong",
+        vec3(.axis), vec3(.inertia)
+    )]
+    NotAxisymmetric { inertia: [f64; 3], axis: [f64; 3] },
+
+    /// Two bodies with one name.
+    #[error(
+        "expected a body name not used before, found \"{name}\" (already the name of body[{first}])"
+    )]
+    DuplicateBodyName { name: String, first: usize },
+
+    /// A body name that is empty (or only whitespace).
+    #[error("expected a non-empty body name, found \"{found}\"")]
+    EmptyName { found: String },
+
+    /// No `[[body]]` at all.
+    #[error("expected at least one [[body]], found none")]
+    NoBodies,
+}
+
+/// Numbers as a reader would type them: `1`, `0.5`, `NaN`, `inf`.
+pub(crate) fn num(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".to_owned()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.to_owned()
+    } else {
+        format!("{x}")
+    }
+}
+
+pub(crate) fn vec3(v: &[f64; 3]) -> String {
+    format!("[{}, {}, {}]", num(v[0]), num(v[1]), num(v[2]))
+}
+
+fn backticked(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn quoted(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn suggestion_suffix(s: &Option<&'static str>) -> String {
+    s.map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
+}
+
+fn snippet_suffix(s: &Option<String>) -> String {
+    s.as_ref().map(|s| format!(" at `{s}`")).unwrap_or_default()
+}

@@ -1,0 +1,102 @@
+//! Byte spans from the TOML parser turned into the line:column a person looks for.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::ops::Range;
+
+/// A 1-based line and column. Columns count characters (Unicode scalar values), not bytes,
+/// so a column agrees with what an editor shows for non-ASCII text; a tab counts as one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Position {
+    pub line: usize,
+    pub column: usize,
+}
+
+impl Position {
+    /// The position of byte `offset` in `src`. An offset past the end, or inside a
+    /// multi-byte character, is clamped rather than trusted, so a bad span cannot panic.
+    pub fn from_offset(src: &str, offset: usize) -> Position {
+        let mut end = offset.min(src.len());
+        while !src.is_char_boundary(end) {
+            end -= 1;
+        }
+        let before = &src[..end];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        Position {
+            line: before.matches('\n').count() + 1,
+            column: before[line_start..].chars().count() + 1,
+        }
+    }
+}
+
+impl fmt::Display for Position {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
+/// Where each field path (`body[2].inertia`, `gimbal.r0[1]`, `pto`) was found, so that
+/// validation, which works on the plain [`crate::Spec`], can point back into the file.
+#[derive(Debug, Default)]
+pub(crate) struct Spans {
+    map: HashMap<String, Range<usize>>,
+}
+
+impl Spans {
+    pub(crate) fn insert(&mut self, path: &str, span: Range<usize>) {
+        self.map.insert(path.to_owned(), span);
+    }
+
+    /// The span of `path`, or of its nearest recorded ancestor: a spec built in code has
+    /// none at all, and a table given inline has no header of its own.
+    pub(crate) fn get(&self, path: &str) -> Option<Range<usize>> {
+        let mut p = path;
+        loop {
+            if let Some(s) = self.map.get(p) {
+                return Some(s.clone());
+            }
+            let cut = p.rfind(['.', '['])?;
+            p = &p[..cut];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_become_one_based_lines_and_character_columns() {
+        let src = "a = 1\nbé = 2\n";
+        assert_eq!(
+            Position::from_offset(src, 0),
+            Position { line: 1, column: 1 }
+        );
+        assert_eq!(
+            Position::from_offset(src, 6),
+            Position { line: 2, column: 1 }
+        );
+        // 'é' is two bytes, one column.
+        assert_eq!(
+            Position::from_offset(src, 9),
+            Position { line: 2, column: 3 }
+        );
+        // Inside 'é', and past the end: clamped, no panic.
+        assert_eq!(
+            Position::from_offset(src, 8),
+            Position { line: 2, column: 2 }
+        );
+        assert_eq!(
+            Position::from_offset(src, 999),
+            Position { line: 3, column: 1 }
+        );
+    }
+
+    #[test]
+    fn a_path_without_a_span_falls_back_to_its_parent() {
+        let mut s = Spans::default();
+        s.insert("body[1]", 5..9);
+        assert_eq!(s.get("body[1].spin.axis"), Some(5..9));
+        assert_eq!(s.get("gimbal.axis"), None);
+    }
+}

@@ -1,0 +1,414 @@
+//! From TOML text to a [`Spec`]: syntax, structure, types and unknown keys.
+//!
+//! This walks the parser's span-carrying tree (`toml::de::DeTable`) by hand instead of
+//! going through serde, because serde's errors are strings, stop at the first problem and
+//! carry no field path; here every problem gets its own typed kind, the path and the span
+//! of the key or value it is about. The schema below must list every field of `spec.rs`:
+//! the round-trip test (`to_toml_string` then parse) fails if a field is added there only.
+
+use std::ops::Range;
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use crate::error::{SpecError, SpecErrorKind};
+use crate::location::{Position, Spans};
+use crate::spec::{Body, EulerSequence, Gimbal, ModelSection, Platform, Pto, Spec, Spin};
+
+const TOP: &[&str] = &["model", "platform", "gimbal", "pto", "body"];
+const MODEL: &[&str] = &["name", "gravity"];
+const PLATFORM: &[&str] = &["euler"];
+const EULER: &[&str] = &["zyx"];
+const GIMBAL: &[&str] = &["axis", "r0"];
+const PTO: &[&str] = &["friction", "damping"];
+const BODY: &[&str] = &["name", "mass", "inertia", "offset", "spin"];
+const SPIN: &[&str] = &["axis", "rate"];
+
+const A_TABLE: &str = "a table";
+const A_STRING: &str = "a string";
+const A_NUMBER: &str = "a number";
+const A_VEC3: &str = "an array of 3 numbers";
+
+/// Parses `src` into a spec (not yet validated) and the spans of its fields.
+pub(crate) fn read(src: &str, origin: &str) -> Result<(Spec, Spans), SpecError> {
+    let doc = DeTable::parse(src).map_err(|e| syntax_error(src, origin, &e))?;
+    let mut r = Reader {
+        src,
+        origin,
+        spans: Spans::default(),
+        errors: Vec::new(),
+    };
+    let spec = r.spec(doc.get_ref());
+    match r.earliest_error() {
+        Some(e) => Err(e),
+        None => Ok((spec, r.spans)),
+    }
+}
+
+fn syntax_error(src: &str, origin: &str, e: &toml::de::Error) -> SpecError {
+    let span = e.span();
+    let snippet = span
+        .as_ref()
+        .and_then(|s| src.get(s.clone()))
+        .filter(|s| !s.is_empty() && s.len() <= 40 && !s.contains('\n'))
+        .map(str::to_owned);
+    let position = Position::from_offset(src, span.map_or(0, |s| s.start));
+    let kind = SpecErrorKind::Syntax {
+        message: e.message().to_owned(),
+        snippet,
+    };
+    SpecError::new(origin, Some(position), "", kind)
+}
+
+type Value<'s> = Spanned<DeValue<'s>>;
+
+/// Collects every structural problem instead of stopping at the first, so the one reported
+/// is the first in the file whatever order the tree is walked in. Each reader method
+/// returns a placeholder after recording an error; placeholders never escape because any
+/// error wins over the spec.
+struct Reader<'s> {
+    src: &'s str,
+    origin: &'s str,
+    spans: Spans,
+    errors: Vec<(usize, SpecError)>,
+}
+
+impl<'s> Reader<'s> {
+    /// The first error in the file, except that missing fields come last: a misspelt key
+    /// is also a missing one, and the misspelling is what the user needs to hear about.
+    fn earliest_error(&mut self) -> Option<SpecError> {
+        self.errors.sort_by_key(|(offset, e)| {
+            let missing = matches!(e.kind(), SpecErrorKind::MissingField { .. });
+            (missing, *offset)
+        });
+        (!self.errors.is_empty()).then(|| self.errors.swap_remove(0).1)
+    }
+
+    fn error(&mut self, span: Range<usize>, path: &str, kind: SpecErrorKind) {
+        let position = Position::from_offset(self.src, span.start);
+        let error = SpecError::new(self.origin, Some(position), path, kind);
+        self.errors.push((span.start, error));
+    }
+
+    fn spec(&mut self, doc: &DeTable<'s>) -> Spec {
+        self.unknown_keys(doc, "", TOP);
+        let whole = 0..0;
+        let model = self.section(doc, &whole, "model", MODEL, |r, t, span| ModelSection {
+            name: r.required(t, span, "model", "name", A_STRING, Reader::string),
+            gravity: r.required(t, span, "model", "gravity", A_NUMBER, Reader::number),
+        });
+        let platform = self.section(doc, &whole, "platform", PLATFORM, |r, t, span| Platform {
+            euler: r.required(t, span, "platform", "euler", A_STRING, Reader::euler),
+        });
+        let gimbal = self.section(doc, &whole, "gimbal", GIMBAL, |r, t, span| Gimbal {
+            axis: r.required(t, span, "gimbal", "axis", A_VEC3, Reader::vec3),
+            r0: r.required(t, span, "gimbal", "r0", A_VEC3, Reader::vec3),
+        });
+        let pto = self.section(doc, &whole, "pto", PTO, |r, t, span| Pto {
+            friction: r.required(t, span, "pto", "friction", A_NUMBER, Reader::number),
+            damping: r.required(t, span, "pto", "damping", A_NUMBER, Reader::number),
+        });
+        let body = self.bodies(doc.get("body"));
+        Spec {
+            model: model.unwrap_or_else(placeholder_model),
+            platform: platform.unwrap_or(Platform {
+                euler: EulerSequence::Zyx,
+            }),
+            gimbal: gimbal.unwrap_or(Gimbal {
+                axis: [f64::NAN; 3],
+                r0: [f64::NAN; 3],
+            }),
+            pto: pto.unwrap_or(Pto {
+                friction: f64::NAN,
+                damping: f64::NAN,
+            }),
+            body,
+        }
+    }
+
+    /// A required top-level table, read by `f` once its keys are checked.
+    fn section<T>(
+        &mut self,
+        parent: &DeTable<'s>,
+        parent_span: &Range<usize>,
+        key: &'static str,
+        allowed: &'static [&'static str],
+        f: impl FnOnce(&mut Self, &DeTable<'s>, &Range<usize>) -> T,
+    ) -> Option<T> {
+        let path = key;
+        let Some(value) = parent.get(key) else {
+            let kind = SpecErrorKind::MissingField {
+                field: key,
+                expected: A_TABLE,
+            };
+            self.error(parent_span.clone(), path, kind);
+            return None;
+        };
+        let table = self.table(value, path, allowed)?;
+        Some(f(self, table, &value.span()))
+    }
+
+    fn table<'t>(
+        &mut self,
+        value: &'t Value<'s>,
+        path: &str,
+        allowed: &'static [&'static str],
+    ) -> Option<&'t DeTable<'s>> {
+        self.spans.insert(path, value.span());
+        match value.get_ref() {
+            DeValue::Table(t) => {
+                self.unknown_keys(t, path, allowed);
+                Some(t)
+            }
+            other => {
+                self.wrong_type(value.span(), path, A_TABLE, other);
+                None
+            }
+        }
+    }
+
+    fn unknown_keys(&mut self, table: &DeTable<'s>, path: &str, allowed: &'static [&'static str]) {
+        for key in table.keys() {
+            let name: &str = key.get_ref();
+            if allowed.contains(&name) {
+                continue;
+            }
+            let kind = SpecErrorKind::UnknownField {
+                field: name.to_owned(),
+                suggestion: closest(name, allowed),
+                expected: allowed,
+            };
+            self.error(key.span(), &join(path, name), kind);
+        }
+    }
+
+    /// Field `key` of `table`, converted by `read`; a missing field is reported at the
+    /// table's header, the one place in the file where it could have been written.
+    fn required<T: Placeholder>(
+        &mut self,
+        table: &DeTable<'s>,
+        table_span: &Range<usize>,
+        table_path: &str,
+        key: &'static str,
+        expected: &'static str,
+        read: impl FnOnce(&mut Self, &Value<'s>, &str) -> T,
+    ) -> T {
+        let path = join(table_path, key);
+        match table.get(key) {
+            Some(value) => {
+                self.spans.insert(&path, value.span());
+                read(self, value, &path)
+            }
+            None => {
+                let kind = SpecErrorKind::MissingField {
+                    field: key,
+                    expected,
+                };
+                self.error(table_span.clone(), &path, kind);
+                T::placeholder()
+            }
+        }
+    }
+
+    fn bodies(&mut self, value: Option<&Value<'s>>) -> Vec<Body> {
+        let Some(value) = value else {
+            self.error(0..0, "body", SpecErrorKind::NoBodies);
+            return Vec::new();
+        };
+        self.spans.insert("body", value.span());
+        let DeValue::Array(items) = value.get_ref() else {
+            let found = value.get_ref();
+            self.wrong_type(value.span(), "body", "an array of tables ([[body]])", found);
+            return Vec::new();
+        };
+        if items.is_empty() {
+            self.error(value.span(), "body", SpecErrorKind::NoBodies);
+        }
+        let mut bodies = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let path = format!("body[{i}]");
+            let Some(t) = self.table(item, &path, BODY) else {
+                continue;
+            };
+            let span = item.span();
+            let spin = match t.get("spin") {
+                None => None,
+                Some(v) => {
+                    let spin_path = format!("{path}.spin");
+                    self.table(v, &spin_path, SPIN).map(|s| Spin {
+                        axis: self.required(s, &v.span(), &spin_path, "axis", A_VEC3, Reader::vec3),
+                        rate: self.required(
+                            s,
+                            &v.span(),
+                            &spin_path,
+                            "rate",
+                            A_NUMBER,
+                            Reader::number,
+                        ),
+                    })
+                }
+            };
+            bodies.push(Body {
+                name: self.required(t, &span, &path, "name", A_STRING, Reader::string),
+                mass: self.required(t, &span, &path, "mass", A_NUMBER, Reader::number),
+                inertia: self.required(t, &span, &path, "inertia", A_VEC3, Reader::vec3),
+                offset: self.required(t, &span, &path, "offset", A_VEC3, Reader::vec3),
+                spin,
+            });
+        }
+        bodies
+    }
+
+    fn string(&mut self, value: &Value<'s>, path: &str) -> String {
+        match value.get_ref() {
+            DeValue::String(s) => s.to_string(),
+            other => {
+                self.wrong_type(value.span(), path, A_STRING, other);
+                String::new()
+            }
+        }
+    }
+
+    fn euler(&mut self, value: &Value<'s>, path: &str) -> EulerSequence {
+        match value.get_ref() {
+            DeValue::String(s) if s == "zyx" => EulerSequence::Zyx,
+            DeValue::String(s) => {
+                let kind = SpecErrorKind::UnknownVariant {
+                    found: s.to_string(),
+                    expected: EULER,
+                };
+                self.error(value.span(), path, kind);
+                EulerSequence::Zyx
+            }
+            other => {
+                self.wrong_type(value.span(), path, A_STRING, other);
+                EulerSequence::Zyx
+            }
+        }
+    }
+
+    /// Integers are accepted where floats are expected: `axis = [0, 0, 1]` is what people
+    /// write, and TOML would otherwise make them add `.0` everywhere.
+    fn number(&mut self, value: &Value<'s>, path: &str) -> f64 {
+        let parsed = match value.get_ref() {
+            DeValue::Float(x) => x.as_str().parse::<f64>().ok(),
+            DeValue::Integer(i) if i.radix() == 10 => i.as_str().parse::<f64>().ok(),
+            DeValue::Integer(i) => i128::from_str_radix(i.as_str(), i.radix())
+                .ok()
+                .map(|v| v as f64),
+            _ => None,
+        };
+        parsed.unwrap_or_else(|| {
+            self.wrong_type(value.span(), path, A_NUMBER, value.get_ref());
+            f64::NAN
+        })
+    }
+
+    fn vec3(&mut self, value: &Value<'s>, path: &str) -> [f64; 3] {
+        let DeValue::Array(items) = value.get_ref() else {
+            self.wrong_type(value.span(), path, A_VEC3, value.get_ref());
+            return [f64::NAN; 3];
+        };
+        if items.len() != 3 {
+            let kind = SpecErrorKind::ArrayLength {
+                expected: 3,
+                found: items.len(),
+            };
+            self.error(value.span(), path, kind);
+            return [f64::NAN; 3];
+        }
+        let mut v = [f64::NAN; 3];
+        for (k, item) in items.iter().enumerate() {
+            let item_path = format!("{path}[{k}]");
+            self.spans.insert(&item_path, item.span());
+            v[k] = self.number(item, &item_path);
+        }
+        v
+    }
+
+    fn wrong_type(
+        &mut self,
+        span: Range<usize>,
+        path: &str,
+        expected: &'static str,
+        found: &DeValue,
+    ) {
+        let kind = SpecErrorKind::WrongType {
+            expected,
+            found: describe(found),
+        };
+        self.error(span, path, kind);
+    }
+}
+
+/// Values a failed read stands in with; never seen by callers (see [`Reader`]).
+trait Placeholder {
+    fn placeholder() -> Self;
+}
+
+impl Placeholder for f64 {
+    fn placeholder() -> Self {
+        f64::NAN
+    }
+}
+
+impl Placeholder for [f64; 3] {
+    fn placeholder() -> Self {
+        [f64::NAN; 3]
+    }
+}
+
+impl Placeholder for String {
+    fn placeholder() -> Self {
+        String::new()
+    }
+}
+
+impl Placeholder for EulerSequence {
+    fn placeholder() -> Self {
+        EulerSequence::Zyx
+    }
+}
+
+fn placeholder_model() -> ModelSection {
+    ModelSection {
+        name: String::new(),
+        gravity: f64::NAN,
+    }
+}
+
+fn describe(v: &DeValue) -> String {
+    match v {
+        DeValue::String(s) => {
+            let shown: String = s.chars().take(40).collect();
+            let more = if shown.len() < s.len() { "…" } else { "" };
+            format!("a string {shown:?}{more}")
+        }
+        DeValue::Integer(i) => format!("an integer {i}"),
+        DeValue::Float(x) => format!("a float {x}"),
+        DeValue::Boolean(b) => format!("a boolean {b}"),
+        DeValue::Datetime(d) => format!("a date-time {d}"),
+        DeValue::Array(a) => format!("an array of {} elements", a.len()),
+        DeValue::Table(_) => "a table".to_owned(),
+    }
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+/// The valid name a typo most likely meant: at most a third of its letters off (at least
+/// one), so `masss` suggests `mass` but `colour` suggests nothing.
+fn closest(name: &str, allowed: &[&'static str]) -> Option<&'static str> {
+    let lower = name.to_lowercase();
+    allowed
+        .iter()
+        .map(|&c| (strsim::damerau_levenshtein(&lower, c), c))
+        .filter(|&(d, c)| d <= (c.chars().count() / 3).max(1))
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}

@@ -1,0 +1,145 @@
+//! The shipped specs: they load, they hold the design's numbers, and they round-trip.
+
+use std::path::{Path, PathBuf};
+
+use model_spec::{DEFAULT_SPEC_PATH, DEFAULT_SPEC_TOML, EulerSequence, Spec, Spin};
+
+fn specs_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("specs")
+}
+
+fn shipped_specs() -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(specs_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    paths
+}
+
+#[test]
+fn every_shipped_spec_loads_and_validates() {
+    let paths = shipped_specs();
+    let names: Vec<_> = paths.iter().map(|p| p.file_name().unwrap()).collect();
+    assert!(names.contains(&"horizontal-flywheel.toml".as_ref()));
+    assert!(names.contains(&"vertical-flywheel.toml".as_ref()));
+    for path in &paths {
+        let spec = Spec::from_path(path).unwrap_or_else(|e| panic!("{e}"));
+        spec.validate().unwrap();
+        assert_eq!(
+            Some(spec.model.name.as_str()),
+            path.file_stem().and_then(|s| s.to_str()),
+            "a spec's model name is its file name"
+        );
+    }
+}
+
+#[test]
+fn the_default_path_and_the_embedded_text_agree() {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let on_disk = std::fs::read_to_string(workspace.join(DEFAULT_SPEC_PATH)).unwrap();
+    assert_eq!(on_disk, DEFAULT_SPEC_TOML);
+    assert_eq!(
+        Spec::default_spec(),
+        Spec::from_path(&workspace.join(DEFAULT_SPEC_PATH)).unwrap()
+    );
+}
+
+#[test]
+fn the_default_spec_holds_the_papers_table_1() {
+    let s = Spec::default_spec();
+    assert_eq!(s.model.name, "horizontal-flywheel");
+    assert_eq!(s.model.gravity, 9.81);
+    assert_eq!(s.platform.euler, EulerSequence::Zyx);
+    assert_eq!(s.gimbal.axis, [0.0, 0.0, 1.0]);
+    assert_eq!(s.gimbal.r0, [0.0, 0.0, 0.0]);
+    assert_eq!((s.pto.friction, s.pto.damping), (2000.0, 0.0));
+    let bodies: Vec<_> = s
+        .body
+        .iter()
+        .map(|b| (b.name.as_str(), b.mass, b.inertia, b.offset, b.spin.clone()))
+        .collect();
+    let spin = Spin {
+        axis: [1.0, 0.0, 0.0],
+        rate: 100.0,
+    };
+    assert_eq!(
+        bodies,
+        [
+            (
+                "flywheel",
+                7439.0,
+                [1303.88, 1113.04, 1113.04],
+                [0.0; 3],
+                Some(spin)
+            ),
+            (
+                "gimbal",
+                3969.0,
+                [2852.39, 5320.31, 2525.21],
+                [0.0; 3],
+                None
+            ),
+            (
+                "pendulum",
+                120.0,
+                [2.725, 2.9, 0.625],
+                [1.0, 0.0, 0.0],
+                None
+            ),
+        ]
+    );
+}
+
+#[test]
+fn the_vertical_spec_spins_about_z_and_precesses_about_a_horizontal_axis() {
+    let s = Spec::from_path(&specs_dir().join("vertical-flywheel.toml")).unwrap();
+    assert_eq!(s.gimbal.axis, [0.0, 1.0, 0.0]);
+    let flywheel = &s.body[0];
+    assert_eq!(flywheel.spin.as_ref().unwrap().axis, [0.0, 0.0, 1.0]);
+    assert_eq!(flywheel.inertia[0], flywheel.inertia[1]);
+    let pendulum = s.body.iter().find(|b| b.name == "pendulum").unwrap();
+    assert!(pendulum.offset[2] < 0.0);
+}
+
+#[test]
+fn specs_round_trip_through_to_toml_string() {
+    let mut specs: Vec<Spec> = shipped_specs()
+        .iter()
+        .map(|p| Spec::from_path(p).unwrap())
+        .collect();
+    // Floats without a short decimal form, and an oblique spin axis.
+    let mut awkward = Spec::default_spec();
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    awkward.body[2].offset = [0.1 + 0.2, -1e-300, 1.0 / 7.0 * 1e8];
+    awkward.body[2].inertia = [1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0];
+    awkward.body[2].spin = Some(Spin {
+        axis: [s, s, 0.0],
+        rate: -7.25,
+    });
+    awkward.body[1].name = "quoted \"name\" \\ with ünïcode".to_owned();
+    awkward.validate().unwrap();
+    specs.push(awkward);
+    for spec in specs {
+        let text = spec.to_toml_string();
+        let back =
+            Spec::from_toml_str(&text, "round-trip.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(back, spec, "{text}");
+    }
+}
+
+#[test]
+fn no_prefix_or_single_deletion_of_the_default_spec_panics() {
+    let src = DEFAULT_SPEC_TOML;
+    let boundaries: Vec<usize> = src.char_indices().map(|(i, _)| i).collect();
+    for &i in &boundaries {
+        let prefix = &src[..i];
+        if let Err(e) = Spec::from_toml_str(prefix, "prefix.toml") {
+            assert!(e.line().unwrap_or(1) <= prefix.lines().count() + 1, "{e}");
+        }
+        let next = src[i..].chars().next().map_or(0, char::len_utf8);
+        let deleted = format!("{}{}", &src[..i], &src[i + next..]);
+        let _ = Spec::from_toml_str(&deleted, "deleted.toml");
+    }
+}
