@@ -1,1 +1,3 @@
-pub fn _x() {}
+//! codegen: our symbolic engine and the mechanics of the harvester built on it.
+
+pub mod expr;

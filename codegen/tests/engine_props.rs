@@ -1,0 +1,330 @@
+//! Property tests of the symbolic engine on random expressions over three symbols.
+
+use codegen::expr::{ExprId, Pool, Truncation};
+use proptest::prelude::*;
+
+/// A random expression tree, evaluated directly in f64 as the reference.
+#[derive(Clone, Debug)]
+enum Tree {
+    Var(usize),
+    Int(i64),
+    Add(Vec<Tree>),
+    Mul(Vec<Tree>),
+    Pow(Box<Tree>, i32),
+    Sin(Box<Tree>),
+    Cos(Box<Tree>),
+    /// `a / (1 + b²)`: a division that never blows up.
+    Div(Box<Tree>, Box<Tree>),
+}
+
+const NAMES: [&str; 3] = ["x", "y", "z"];
+
+fn tree(polynomial: bool) -> impl Strategy<Value = Tree> {
+    let leaf = prop_oneof![
+        (0..3usize).prop_map(Tree::Var),
+        (-3i64..4).prop_map(Tree::Int)
+    ];
+    leaf.prop_recursive(4, 24, 3, move |inner| {
+        let mut options = vec![
+            prop::collection::vec(inner.clone(), 2..4)
+                .prop_map(Tree::Add)
+                .boxed(),
+            prop::collection::vec(inner.clone(), 2..4)
+                .prop_map(Tree::Mul)
+                .boxed(),
+            (inner.clone(), 2i32..4)
+                .prop_map(|(t, k)| Tree::Pow(Box::new(t), k))
+                .boxed(),
+        ];
+        if !polynomial {
+            options.push(inner.clone().prop_map(|t| Tree::Sin(Box::new(t))).boxed());
+            options.push(inner.clone().prop_map(|t| Tree::Cos(Box::new(t))).boxed());
+            options.push(
+                (inner.clone(), inner)
+                    .prop_map(|(a, b)| Tree::Div(Box::new(a), Box::new(b)))
+                    .boxed(),
+            );
+        }
+        prop::strategy::Union::new(options)
+    })
+}
+
+impl Tree {
+    fn value(&self, v: &[f64; 3]) -> f64 {
+        match self {
+            Tree::Var(i) => v[*i],
+            Tree::Int(n) => *n as f64,
+            Tree::Add(ts) => ts.iter().map(|t| t.value(v)).sum(),
+            Tree::Mul(ts) => ts.iter().map(|t| t.value(v)).product(),
+            Tree::Pow(t, k) => t.value(v).powi(*k),
+            Tree::Sin(t) => t.value(v).sin(),
+            Tree::Cos(t) => t.value(v).cos(),
+            Tree::Div(a, b) => a.value(v) / (1.0 + b.value(v).powi(2)),
+        }
+    }
+
+    /// Builds the tree, reversing operand order when `reverse` is set.
+    fn build(&self, p: &mut Pool, reverse: bool) -> ExprId {
+        let list = |p: &mut Pool, ts: &[Tree]| {
+            let mut ids: Vec<ExprId> = ts.iter().map(|t| t.build(p, reverse)).collect();
+            if reverse {
+                ids.reverse();
+            }
+            ids
+        };
+        match self {
+            Tree::Var(i) => p.symbol(NAMES[*i]),
+            Tree::Int(n) => p.int(*n),
+            Tree::Add(ts) => {
+                let ids = list(p, ts);
+                p.add(&ids)
+            }
+            Tree::Mul(ts) => {
+                let ids = list(p, ts);
+                p.mul(&ids)
+            }
+            Tree::Pow(t, k) => {
+                let b = t.build(p, reverse);
+                p.pow(b, *k)
+            }
+            Tree::Sin(t) => {
+                let x = t.build(p, reverse);
+                p.sin(x)
+            }
+            Tree::Cos(t) => {
+                let x = t.build(p, reverse);
+                p.cos(x)
+            }
+            Tree::Div(a, b) => {
+                let (a, b) = (a.build(p, reverse), b.build(p, reverse));
+                let one = p.one();
+                let b2 = p.pow(b, 2);
+                let den = p.add(&[one, b2]);
+                p.div(a, den)
+            }
+        }
+    }
+}
+
+fn values(p: &Pool, point: &[f64; 3]) -> Vec<f64> {
+    let mut v = vec![0.0; p.symbol_count()];
+    for (i, name) in NAMES.iter().enumerate() {
+        if let Some(s) = p.symbol_named(name) {
+            v[s.index()] = point[i];
+        }
+    }
+    v
+}
+
+fn setup(t: &Tree) -> (Pool, ExprId) {
+    let mut p = Pool::new();
+    for n in NAMES {
+        p.symbol(n);
+    }
+    let e = t.build(&mut p, false);
+    (p, e)
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1.0)
+}
+
+fn point() -> impl Strategy<Value = [f64; 3]> {
+    [-1.5f64..1.5, -1.5f64..1.5, -1.5f64..1.5]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn construction_preserves_value(t in tree(false), pt in point()) {
+        let (p, e) = setup(&t);
+        let (want, got) = (t.value(&pt), p.eval(e, &values(&p, &pt)));
+        prop_assume!(want.is_finite() && want.abs() < 1e8);
+        prop_assert!(close(want, got, 1e-12), "{want} vs {got}: {}", p.display(e));
+    }
+
+    #[test]
+    fn shuffled_construction_interns_to_the_same_id(t in tree(false)) {
+        let (mut p, e) = setup(&t);
+        let r = t.build(&mut p, true);
+        prop_assert_eq!(e, r);
+    }
+
+    #[test]
+    fn derivative_matches_central_difference(t in tree(false), pt in point(), var in 0..3usize) {
+        let (mut p, e) = setup(&t);
+        let s = p.symbol_named(NAMES[var]).unwrap();
+        let d = p.diff(e, s);
+        let h = 1e-5;
+        let (mut lo, mut hi) = (pt, pt);
+        lo[var] -= h;
+        hi[var] += h;
+        let fd = (t.value(&hi) - t.value(&lo)) / (2.0 * h);
+        let sym = p.eval(d, &values(&p, &pt));
+        let scale = t.value(&pt).abs().max(fd.abs()).max(1.0);
+        prop_assume!(scale < 1e4);
+        prop_assert!((fd - sym).abs() <= 1e-5 * scale, "fd {fd} vs {sym}");
+    }
+
+    #[test]
+    fn expansion_and_normal_form_preserve_value(t in tree(false), pt in point()) {
+        let (mut p, e) = setup(&t);
+        let v = values(&p, &pt);
+        let want = p.eval(e, &v);
+        prop_assume!(want.abs() < 1e6);
+        let x = p.expand(e);
+        let n = p.normalize(e);
+        let (gx, gn) = (p.eval(x, &v), p.eval(n, &v));
+        prop_assert!(close(want, gx, 1e-12), "expand: {want} vs {gx}");
+        prop_assert!(close(want, gn, 1e-12), "normalize: {want} vs {gn}");
+        // The normal form is a fixed point.
+        prop_assert_eq!(p.normalize(n), n);
+    }
+
+    #[test]
+    fn substitution_preserves_value(t in tree(false), pt in point()) {
+        let (mut p, e) = setup(&t);
+        let (x, y, z) = (p.symbol("x"), p.symbol("y"), p.symbol("z"));
+        let yz = p.mul(&[y, z]);
+        let replacement = p.add(&[yz, z]); // x := y z + z
+        let sx = p.as_symbol(x).unwrap();
+        let r = p.substitute(e, &[(sx, replacement)]);
+        let moved = [pt[1] * pt[2] + pt[2], pt[1], pt[2]];
+        let want = t.value(&moved);
+        prop_assume!(want.is_finite() && want.abs() < 1e6);
+        let got = p.eval(r, &values(&p, &pt));
+        prop_assert!(close(want, got, 1e-12), "{want} vs {got}");
+    }
+
+    #[test]
+    fn taylor_of_a_polynomial_keeps_exactly_the_low_degree_terms(
+        t in tree(true), pt in point(), order in 0u32..4,
+    ) {
+        let (mut p, e) = setup(&t);
+        let syms: Vec<ExprId> = NAMES.iter().map(|n| p.symbol(n)).collect();
+        let tr = Truncation::new().group(&p, &syms[..2], order);
+        let series = p.taylor(e, &tr).unwrap();
+        // Reference: the expanded polynomial's terms of degree ≤ order in x, y.
+        let sx = p.as_symbol(syms[0]).unwrap();
+        let sy = p.as_symbol(syms[1]).unwrap();
+        let parts = p.collect(e, &[sx, sy]);
+        let mut keep = Vec::new();
+        for (k, c) in parts {
+            if (k[0] + k[1]) as u32 <= order {
+                let m = p.pow(syms[0], k[0]);
+                let n = p.pow(syms[1], k[1]);
+                keep.push(p.mul(&[c, m, n]));
+            }
+        }
+        let reference = p.add(&keep);
+        let v = values(&p, &pt);
+        let (a, b) = (p.eval(series, &v), p.eval(reference, &v));
+        prop_assume!(a.abs() < 1e8);
+        prop_assert!(close(a, b, 1e-12), "{a} vs {b}");
+    }
+
+    #[test]
+    fn taylor_error_shrinks_with_the_order(t in tree(false), pt in point(), order in 0u32..3) {
+        let (mut p, e) = setup(&t);
+        let syms: Vec<ExprId> = NAMES.iter().map(|n| p.symbol(n)).collect();
+        let tr = Truncation::new().group(&p, &syms, order);
+        let series = p.taylor(e, &tr).unwrap();
+        // Truncating again changes nothing.
+        prop_assert_eq!(p.taylor(series, &tr).unwrap(), series);
+        let err = |lambda: f64, p: &Pool| {
+            let q = [pt[0] * lambda, pt[1] * lambda, pt[2] * lambda];
+            let v = values(p, &q);
+            (p.eval(e, &v) - p.eval(series, &v)).abs()
+        };
+        let (e1, e2) = (err(1e-2, &p), err(5e-3, &p));
+        let scale = t.value(&[0.0; 3]).abs().max(1.0);
+        prop_assume!(scale < 1e3);
+        // An error of order n+1 falls by 2^(n+1) when λ halves; allow slack and round-off.
+        let bound = e1 / 2f64.powi(order as i32 + 1) * 1.5 + 1e-11 * scale;
+        prop_assert!(e2 <= bound, "order {order}: {e1} then {e2}");
+    }
+}
+
+#[test]
+fn pythagoras_reduces_to_one() {
+    let mut p = Pool::new();
+    let x = p.symbol("x");
+    let (s, c) = (p.sin(x), p.cos(x));
+    let (s2, c2) = (p.pow(s, 2), p.pow(c, 2));
+    let e = p.add(&[s2, c2]);
+    assert_eq!(p.normalize(e), p.one());
+}
+
+#[test]
+fn angle_addition_cancels_to_zero() {
+    let mut p = Pool::new();
+    let (x, y) = (p.symbol("x"), p.symbol("y"));
+    let (sx, cx, sy, cy) = (p.sin(x), p.cos(x), p.sin(y), p.cos(y));
+    let a = p.mul(&[sx, cy]);
+    let b = p.mul(&[cx, sy]);
+    let sum = p.add(&[a, b]);
+    let e1 = p.sub(sum, a);
+    let e = p.sub(e1, b);
+    let n = p.normalize(e);
+    assert!(p.is_zero(n));
+}
+
+/// `Rᵀ R = 1` for `R = Rz(a) Ry(b) Rx(c)`.
+#[test]
+fn rotation_transpose_times_rotation_is_identity() {
+    let mut p = Pool::new();
+    let (a, b, c) = (p.symbol("a"), p.symbol("b"), p.symbol("c"));
+    let rz = rot(&mut p, 2, a);
+    let ry = rot(&mut p, 1, b);
+    let rx = rot(&mut p, 0, c);
+    let r1 = matmul(&mut p, &rz, &ry);
+    let r = matmul(&mut p, &r1, &rx);
+    let rt = transpose(&r);
+    let prod = matmul(&mut p, &rt, &r);
+    for (i, row) in prod.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            let n = p.normalize(e);
+            let want = if i == j { p.one() } else { p.zero() };
+            assert_eq!(n, want, "entry ({i},{j}) = {}", p.display(n));
+        }
+    }
+}
+
+type M3 = [[ExprId; 3]; 3];
+
+fn rot(p: &mut Pool, axis: usize, angle: ExprId) -> M3 {
+    let (s, c) = (p.sin(angle), p.cos(angle));
+    let (zero, one) = (p.zero(), p.one());
+    let ms = p.neg(s);
+    let mut m = [[zero; 3]; 3];
+    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+    m[axis][axis] = one;
+    m[i][i] = c;
+    m[j][j] = c;
+    m[i][j] = ms;
+    m[j][i] = s;
+    m
+}
+
+fn matmul(p: &mut Pool, a: &M3, b: &M3) -> M3 {
+    let zero = p.zero();
+    let mut m = [[zero; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let terms: Vec<ExprId> = (0..3).map(|k| p.mul(&[a[i][k], b[k][j]])).collect();
+            m[i][j] = p.add(&terms);
+        }
+    }
+    m
+}
+
+fn transpose(a: &M3) -> M3 {
+    let mut m = *a;
+    for (i, row) in a.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            m[j][i] = e;
+        }
+    }
+    m
+}
