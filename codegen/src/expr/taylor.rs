@@ -19,7 +19,8 @@
 //! let g = p.mul(&[se, sth]);            // sin e · sin th ≈ e·th
 //! let mathieu = Truncation::new().group(&p, &[e], 1).group(&p, &[th], 1);
 //! assert_eq!(p.taylor(g, &mathieu).unwrap(), p.mul(&[e, th]));
-//! assert!(p.is_zero(p.taylor(g, &lin).unwrap()));
+//! let dropped = p.taylor(g, &lin).unwrap();
+//! assert!(p.is_zero(dropped));
 //! ```
 
 use super::number::Number;
