@@ -92,19 +92,18 @@ impl<'s> Reader<'s> {
 
     fn spec(&mut self, doc: &DeTable<'s>) -> Spec {
         self.unknown_keys(doc, "", TOP);
-        let whole = 0..0;
-        let model = self.section(doc, &whole, "model", MODEL, |r, t, span| ModelSection {
+        let model = self.section(doc, "model", MODEL, |r, t, span| ModelSection {
             name: r.required(t, span, "model", "name", A_STRING, Reader::string),
             gravity: r.required(t, span, "model", "gravity", A_NUMBER, Reader::number),
         });
-        let platform = self.section(doc, &whole, "platform", PLATFORM, |r, t, span| Platform {
+        let platform = self.section(doc, "platform", PLATFORM, |r, t, span| Platform {
             euler: r.required(t, span, "platform", "euler", A_STRING, Reader::euler),
         });
-        let gimbal = self.section(doc, &whole, "gimbal", GIMBAL, |r, t, span| Gimbal {
+        let gimbal = self.section(doc, "gimbal", GIMBAL, |r, t, span| Gimbal {
             axis: r.required(t, span, "gimbal", "axis", A_VEC3, Reader::vec3),
             r0: r.required(t, span, "gimbal", "r0", A_VEC3, Reader::vec3),
         });
-        let pto = self.section(doc, &whole, "pto", PTO, |r, t, span| Pto {
+        let pto = self.section(doc, "pto", PTO, |r, t, span| Pto {
             friction: r.required(t, span, "pto", "friction", A_NUMBER, Reader::number),
             damping: r.required(t, span, "pto", "damping", A_NUMBER, Reader::number),
         });
@@ -126,22 +125,21 @@ impl<'s> Reader<'s> {
         }
     }
 
-    /// A required top-level table, read by `f` once its keys are checked.
+    /// A required top-level table, read by `f` once its keys are checked. A missing one is
+    /// reported at the start of the file, for want of a better place.
     fn section<T>(
         &mut self,
-        parent: &DeTable<'s>,
-        parent_span: &Range<usize>,
-        key: &'static str,
+        doc: &DeTable<'s>,
+        path: &'static str,
         allowed: &'static [&'static str],
         f: impl FnOnce(&mut Self, &DeTable<'s>, &Range<usize>) -> T,
     ) -> Option<T> {
-        let path = key;
-        let Some(value) = parent.get(key) else {
+        let Some(value) = doc.get(path) else {
             let kind = SpecErrorKind::MissingField {
-                field: key,
+                field: path,
                 expected: A_TABLE,
             };
-            self.error(parent_span.clone(), path, kind);
+            self.error(0..0, path, kind);
             return None;
         };
         let table = self.table(value, path, allowed)?;
