@@ -19,7 +19,7 @@
 //! ```
 
 use super::eval::{children, topological};
-use super::pool::{ExprId, Node, Pool};
+use super::pool::{ExprId, Node, Pool, SymbolId};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::fmt;
 use std::ops::Add;
@@ -136,6 +136,52 @@ impl Pool {
             }
         }
         count
+    }
+
+    /// The nodes below `roots` that depend on none of the `varying` symbols: in a
+    /// parametric model these are functions of the parameters alone, computed once per
+    /// parameter set rather than once per evaluation.
+    pub fn invariant_nodes(&self, roots: &[ExprId], varying: &[SymbolId]) -> FxHashSet<ExprId> {
+        let mut invariant = FxHashSet::default();
+        for e in topological(self, roots) {
+            let inv = match self.node(e) {
+                Node::Num(_) => true,
+                Node::Sym(s) => !varying.contains(s),
+                n => children(n).iter().all(|c| invariant.contains(c)),
+            };
+            if inv {
+                invariant.insert(e);
+            }
+        }
+        invariant
+    }
+
+    /// Operations per evaluation when the invariant nodes (see [`Pool::invariant_nodes`])
+    /// are precomputed, and the operations of that precomputation.
+    pub fn op_count_split(&self, roots: &[ExprId], varying: &[SymbolId]) -> (OpCount, OpCount) {
+        let invariant = self.invariant_nodes(roots, varying);
+        // The frontier: invariant nodes used by a varying parent, or roots themselves.
+        let mut frontier: Vec<ExprId> = Vec::new();
+        for e in topological(self, roots) {
+            if invariant.contains(&e) {
+                continue;
+            }
+            for c in children(self.node(e)) {
+                if invariant.contains(&c) && !frontier.contains(&c) {
+                    frontier.push(c);
+                }
+            }
+        }
+        let once = self.op_count(&frontier);
+        let total = self.op_count(roots);
+        let sub = |a: usize, b: usize| a.saturating_sub(b);
+        let per_eval = OpCount {
+            adds: sub(total.adds, once.adds),
+            muls: sub(total.muls, once.muls),
+            divs: sub(total.divs, once.divs),
+            trig: sub(total.trig, once.trig),
+        };
+        (per_eval, once)
     }
 
     /// The schedule and `let` bindings for emitting `roots`.

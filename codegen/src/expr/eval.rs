@@ -109,6 +109,14 @@ impl Evaluator {
 }
 
 impl Pool {
+    /// The symbol expressions occurring below `roots`.
+    pub fn free_symbols(&self, roots: &[ExprId]) -> Vec<ExprId> {
+        topological(self, roots)
+            .into_iter()
+            .filter(|&e| matches!(self.node(e), Node::Sym(_)))
+            .collect()
+    }
+
     /// Evaluates one expression; `values[s.index()]` is the value of symbol `s`.
     pub fn eval(&self, e: ExprId, values: &[f64]) -> f64 {
         Evaluator::new(self, &[e]).eval(values)[0]

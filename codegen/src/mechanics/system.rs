@@ -1,0 +1,242 @@
+//! The symbols of one derivation: runtime inputs, and the spec's numbers either folded in
+//! as constants (specialised) or named as runtime parameters (parametric).
+
+use crate::expr::{ExprId, Pool, SymbolId};
+use model_spec::Spec;
+
+/// How the spec's numbers enter the equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Flavour {
+    /// Numbers folded in as constants, so zero terms vanish.
+    Specialised,
+    /// Every spec number a named runtime parameter.
+    Parametric,
+}
+
+impl Flavour {
+    pub fn name(self) -> &'static str {
+        match self {
+            Flavour::Specialised => "specialised",
+            Flavour::Parametric => "parametric",
+        }
+    }
+}
+
+/// A named spec number of the parametric flavour, with its value in the spec.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    /// A Rust identifier (`m_pendulum`, `rho_pendulum_x`, `g`…).
+    pub name: String,
+    /// The paper's reading of it, for doc comments.
+    pub meaning: String,
+    pub value: f64,
+    pub symbol: SymbolId,
+}
+
+/// A time-varying coordinate with its first two derivatives.
+#[derive(Clone, Copy, Debug)]
+pub struct Coordinate {
+    pub angle: ExprId,
+    pub rate: ExprId,
+    pub accel: ExprId,
+}
+
+/// The runtime inputs every model may read.
+#[derive(Clone, Copy, Debug)]
+pub struct Inputs {
+    /// The precession angle ε and its rates.
+    pub eps: Coordinate,
+    /// Platform roll δ, pitch θ, yaw ψ with rates and accelerations.
+    pub platform: [Coordinate; 3],
+    /// The PTO damping c_PTO.
+    pub c_pto: ExprId,
+}
+
+impl Inputs {
+    /// The runtime-input symbols in the order emitted code takes them:
+    /// ε, ε̇, δ, θ, ψ, δ̇, θ̇, ψ̇, δ̈, θ̈, ψ̈, c_PTO (ε̈ is never an input).
+    pub fn all(&self) -> Vec<ExprId> {
+        let mut v = vec![self.eps.angle, self.eps.rate];
+        v.extend(self.platform.iter().map(|c| c.angle));
+        v.extend(self.platform.iter().map(|c| c.rate));
+        v.extend(self.platform.iter().map(|c| c.accel));
+        v.push(self.c_pto);
+        v
+    }
+}
+
+/// One body's numbers as expressions.
+#[derive(Clone, Debug)]
+pub struct BodyTerms {
+    pub name: String,
+    pub mass: ExprId,
+    /// Principal inertias about the CoG, gimbal axes.
+    pub inertia: [ExprId; 3],
+    /// CoG offset ρ from G, gimbal axes.
+    pub offset: [ExprId; 3],
+    /// Spin s = rate · axis, gimbal axes; zero when the body does not spin.
+    pub spin: [ExprId; 3],
+}
+
+/// Everything a derivation starts from.
+pub struct System {
+    pub pool: Pool,
+    pub flavour: Flavour,
+    pub inputs: Inputs,
+    pub parameters: Vec<Parameter>,
+    pub bodies: Vec<BodyTerms>,
+    pub gravity: ExprId,
+    pub friction: ExprId,
+    pub r0: [ExprId; 3],
+    /// The gimbal (precession) axis a, platform axes: structure, always numbers.
+    pub axis: [f64; 3],
+}
+
+/// Lower-case identifier characters of a body name, never empty.
+fn ident(name: &str, index: usize) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let s = s.trim_matches('_').to_owned();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("body{index}")
+    } else {
+        s
+    }
+}
+
+/// Names spec numbers while the system is put together.
+struct Numbers {
+    pool: Pool,
+    flavour: Flavour,
+    parameters: Vec<Parameter>,
+}
+
+impl Numbers {
+    /// A spec number: a constant, or a named parameter.
+    fn number(&mut self, name: &str, meaning: &str, value: f64) -> ExprId {
+        match self.flavour {
+            Flavour::Specialised => self.pool.float(value),
+            Flavour::Parametric => {
+                let e = self.pool.symbol(name);
+                let symbol = self.pool.as_symbol(e).expect("a symbol");
+                self.parameters.push(Parameter {
+                    name: name.to_owned(),
+                    meaning: meaning.to_owned(),
+                    value,
+                    symbol,
+                });
+                e
+            }
+        }
+    }
+
+    fn vector(&mut self, prefix: &str, meaning: &str, v: [f64; 3]) -> [ExprId; 3] {
+        [0, 1, 2].map(|k| {
+            let ax = ["x", "y", "z"][k];
+            self.number(
+                &format!("{prefix}_{ax}"),
+                &format!("{meaning} ({ax})"),
+                v[k],
+            )
+        })
+    }
+}
+
+impl System {
+    pub fn new(spec: &Spec, flavour: Flavour) -> System {
+        let mut pool = Pool::new();
+        let coord = |p: &mut Pool, n: &str| {
+            let c = p.coordinate(&[n, &format!("{n}_dot"), &format!("{n}_ddot")]);
+            Coordinate {
+                angle: c[0],
+                rate: c[1],
+                accel: c[2],
+            }
+        };
+        let eps = coord(&mut pool, "eps");
+        let platform = ["roll", "pitch", "yaw"].map(|n| coord(&mut pool, n));
+        let c_pto = pool.symbol("c_pto");
+        let mut n = Numbers {
+            pool,
+            flavour,
+            parameters: Vec::new(),
+        };
+        let gravity = n.number("g", "gravity g, m/s²", spec.model.gravity);
+        let friction = n.number("c_f", "friction c_f, N m s/rad", spec.pto.friction);
+        let r0 = n.vector("r0", "r0 = O' to G, platform axes, m", spec.gimbal.r0);
+        let mut used: Vec<String> = Vec::new();
+        let mut bodies = Vec::new();
+        for (i, b) in spec.body.iter().enumerate() {
+            let mut id = ident(&b.name, i);
+            if used.contains(&id) {
+                id = format!("{id}_{i}");
+            }
+            used.push(id.clone());
+            let mass = n.number(
+                &format!("m_{id}"),
+                &format!("mass of {}, kg", b.name),
+                b.mass,
+            );
+            let inertia = n.vector(
+                &format!("i_{id}"),
+                &format!("principal inertia of {} about its CoG, kg m²", b.name),
+                b.inertia,
+            );
+            let offset = n.vector(
+                &format!("rho_{id}"),
+                &format!("CoG of {} from G, m", b.name),
+                b.offset,
+            );
+            let spin = match &b.spin {
+                Some(s) => {
+                    let meaning = format!("spin rate of {}, rad/s", b.name);
+                    let rate = n.number(&format!("spin_{id}"), &meaning, s.rate);
+                    s.axis.map(|a| {
+                        let a = n.pool.float(a);
+                        n.pool.mul(&[a, rate])
+                    })
+                }
+                None => [n.pool.zero(); 3],
+            };
+            bodies.push(BodyTerms {
+                name: b.name.clone(),
+                mass,
+                inertia,
+                offset,
+                spin,
+            });
+        }
+        System {
+            pool: n.pool,
+            flavour,
+            inputs: Inputs {
+                eps,
+                platform,
+                c_pto,
+            },
+            parameters: n.parameters,
+            bodies,
+            gravity,
+            friction,
+            r0,
+            axis: spec.gimbal.axis,
+        }
+    }
+
+    /// Symbol values for numeric evaluation: parameters at their spec values, the rest 0.
+    pub fn values(&self) -> Vec<f64> {
+        let mut v = vec![0.0; self.pool.symbol_count()];
+        for p in &self.parameters {
+            v[p.symbol.index()] = p.value;
+        }
+        v
+    }
+}

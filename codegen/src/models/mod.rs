@@ -1,0 +1,237 @@
+//! The four models of design §4, each an engine expression plus the runtime inputs it
+//! reads, in two flavours (specialised and parametric).
+
+use crate::expr::{ExprId, OpCount, SymbolId, TaylorError, Truncation};
+use crate::mechanics::{
+    EquationOfMotion, Flavour, Kinematics, System, energy, plain_lagrange, quasi_coordinates,
+};
+use model_spec::Spec;
+use std::time::{Duration, Instant};
+
+/// Which model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// The exact `ε̈ = F/M`, all three platform rotations kept.
+    Full,
+    /// First-order Taylor truncation in ε, ε̇ and all platform angles, rates and
+    /// accelerations.
+    Linear,
+    /// First order in the state and first order in the platform motion, products kept.
+    Mathieu,
+    /// `[∂ε̈/∂ε, ∂ε̈/∂ε̇]` of the full model.
+    Jacobian,
+}
+
+impl ModelKind {
+    pub const ALL: [ModelKind; 4] = [
+        ModelKind::Full,
+        ModelKind::Linear,
+        ModelKind::Mathieu,
+        ModelKind::Jacobian,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Full => "full",
+            ModelKind::Linear => "linear",
+            ModelKind::Mathieu => "mathieu",
+            ModelKind::Jacobian => "jacobian",
+        }
+    }
+}
+
+/// One model of one flavour.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub kind: ModelKind,
+    pub flavour: Flavour,
+    /// ε̈ for the three models; `[∂ε̈/∂ε, ∂ε̈/∂ε̇]` for the Jacobian.
+    pub outputs: Vec<ExprId>,
+    /// The runtime inputs the outputs read, in the order of `Inputs::all`.
+    pub inputs: Vec<ExprId>,
+    /// Operations per evaluation, parameter-only subexpressions precomputed.
+    pub ops: OpCount,
+    /// Operations of that precomputation (zero for the specialised flavour).
+    pub ops_once: OpCount,
+}
+
+/// Everything derived for one flavour.
+pub struct Derivation {
+    pub system: System,
+    pub kinematics: Kinematics,
+    /// Route 1's equation of motion.
+    pub equation: EquationOfMotion,
+    pub full: Model,
+    pub linear: Model,
+    pub mathieu: Model,
+    pub jacobian: Model,
+    /// T and U as expressions of the inputs (for energy checks).
+    pub kinetic_energy: ExprId,
+    pub potential_energy: ExprId,
+    /// Wall time of route 1, and of the four models on top of it.
+    pub route1_time: Duration,
+    pub models_time: Duration,
+}
+
+impl Derivation {
+    pub fn model(&self, kind: ModelKind) -> &Model {
+        match kind {
+            ModelKind::Full => &self.full,
+            ModelKind::Linear => &self.linear,
+            ModelKind::Mathieu => &self.mathieu,
+            ModelKind::Jacobian => &self.jacobian,
+        }
+    }
+
+    /// Route 2 on the same system, for cross-checks (tests only: it is slower).
+    pub fn plain_lagrange(&mut self) -> EquationOfMotion {
+        plain_lagrange(&mut self.system)
+    }
+}
+
+/// Both flavours of every model of one spec.
+pub struct Models {
+    pub specialised: Derivation,
+    pub parametric: Derivation,
+    pub total_time: Duration,
+}
+
+impl Models {
+    pub fn flavour(&self, f: Flavour) -> &Derivation {
+        match f {
+            Flavour::Specialised => &self.specialised,
+            Flavour::Parametric => &self.parametric,
+        }
+    }
+}
+
+/// A spec whose equations cannot be derived.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DeriveError {
+    #[error("the generalized mass M about the gimbal axis is not a positive constant ({0})")]
+    BadMass(String),
+    #[error("Taylor truncation of the {model} model failed: {source}")]
+    Taylor {
+        model: &'static str,
+        source: TaylorError,
+    },
+}
+
+/// Derives every model in both flavours (route 1).
+pub fn derive(spec: &Spec) -> Result<Models, DeriveError> {
+    let start = Instant::now();
+    let specialised = derive_flavour(spec, Flavour::Specialised)?;
+    let parametric = derive_flavour(spec, Flavour::Parametric)?;
+    Ok(Models {
+        specialised,
+        parametric,
+        total_time: start.elapsed(),
+    })
+}
+
+/// Derives every model of one flavour (route 1).
+pub fn derive_flavour(spec: &Spec, flavour: Flavour) -> Result<Derivation, DeriveError> {
+    let start = Instant::now();
+    let mut sys = System::new(spec, flavour);
+    let (equation, kinematics) = quasi_coordinates(&mut sys);
+    check_mass(&sys, equation.mass)?;
+    let route1_time = start.elapsed();
+
+    let inputs = sys.inputs;
+    let state = [inputs.eps.angle, inputs.eps.rate];
+    let motion: Vec<ExprId> = inputs
+        .platform
+        .iter()
+        .flat_map(|c| [c.angle, c.rate, c.accel])
+        .collect();
+    let all_small: Vec<ExprId> = state.iter().chain(motion.iter()).copied().collect();
+    let linear_trunc = Truncation::new().group(&sys.pool, &all_small, 1);
+    let mathieu_trunc = Truncation::new()
+        .group(&sys.pool, &state, 1)
+        .group(&sys.pool, &motion, 1);
+    let f = equation.eps_ddot;
+    let linear = sys
+        .pool
+        .taylor(f, &linear_trunc)
+        .map_err(|source| DeriveError::Taylor {
+            model: "linear",
+            source,
+        })?;
+    let mathieu = sys
+        .pool
+        .taylor(f, &mathieu_trunc)
+        .map_err(|source| DeriveError::Taylor {
+            model: "mathieu",
+            source,
+        })?;
+    let [s_eps, s_rate] = state.map(|e| sys.pool.as_symbol(e).expect("symbol"));
+    let d_eps = sys.pool.diff(f, s_eps);
+    let d_rate = sys.pool.diff(f, s_rate);
+
+    let kinetic_energy =
+        energy::kinetic_energy(&mut sys, &kinematics.angular_velocity, &kinematics.velocity);
+    let potential_energy = energy::potential_energy(
+        &mut sys,
+        &kinematics.platform_rotation,
+        &kinematics.gimbal_rotation,
+    );
+
+    let make = |sys: &System, kind, outputs: Vec<ExprId>| model(sys, kind, flavour, outputs);
+    let full = make(&sys, ModelKind::Full, vec![f]);
+    let linear = make(&sys, ModelKind::Linear, vec![linear]);
+    let mathieu = make(&sys, ModelKind::Mathieu, vec![mathieu]);
+    let jacobian = make(&sys, ModelKind::Jacobian, vec![d_eps, d_rate]);
+    let models_time = start.elapsed() - route1_time;
+    Ok(Derivation {
+        system: sys,
+        kinematics,
+        equation,
+        full,
+        linear,
+        mathieu,
+        jacobian,
+        kinetic_energy,
+        potential_energy,
+        route1_time,
+        models_time,
+    })
+}
+
+fn model(sys: &System, kind: ModelKind, flavour: Flavour, outputs: Vec<ExprId>) -> Model {
+    let runtime: Vec<SymbolId> = sys
+        .inputs
+        .all()
+        .iter()
+        .map(|&e| sys.pool.as_symbol(e).expect("symbol"))
+        .collect();
+    let used = sys.pool.free_symbols(&outputs);
+    let inputs = sys
+        .inputs
+        .all()
+        .into_iter()
+        .filter(|e| used.contains(e))
+        .collect();
+    let (ops, ops_once) = sys.pool.op_count_split(&outputs, &runtime);
+    Model {
+        kind,
+        flavour,
+        outputs,
+        inputs,
+        ops,
+        ops_once,
+    }
+}
+
+/// M must not depend on the state or the motion (the inertia about a fixed joint axis
+/// of bodies fixed to the gimbal is constant), and must be positive at the spec values.
+fn check_mass(sys: &System, mass: ExprId) -> Result<(), DeriveError> {
+    let used = sys.pool.free_symbols(&[mass]);
+    if sys.inputs.all().iter().any(|e| used.contains(e)) {
+        return Err(DeriveError::BadMass(format!("{}", sys.pool.display(mass))));
+    }
+    let value = sys.pool.eval(mass, &sys.values());
+    if !(value > 0.0 && value.is_finite()) {
+        return Err(DeriveError::BadMass(format!("{value}")));
+    }
+    Ok(())
+}
