@@ -11,6 +11,7 @@ mod load;
 mod location;
 mod read;
 mod spec;
+mod structure;
 mod validate;
 
 pub use error::{SpecError, SpecErrorKind};
