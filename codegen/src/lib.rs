@@ -5,6 +5,7 @@
 //! in their specialised and parametric flavours. [`derive`] is the entry point.
 
 pub mod check;
+pub mod emit;
 pub mod expr;
 pub mod mechanics;
 pub mod models;

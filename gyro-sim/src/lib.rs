@@ -3,7 +3,10 @@
 //! It runs the equations of motion that `cargo xtask gen` writes into
 //! `src/generated/`, and never derives anything at run time.
 
+pub mod equations;
 pub mod excitation;
+#[rustfmt::skip]
+pub mod generated;
 pub mod handwritten;
 pub mod integrate;
 pub mod model;

@@ -1,1 +1,166 @@
-fn main() {}
+//! `cargo xtask gen [--spec PATH] [--check]`: derive the equations of motion of a spec and
+//! write them to `gyro-sim/src/generated/`, or check that the checked-in files are fresh.
+
+use codegen::emit::{SpecSource, generate};
+use model_spec::{DEFAULT_SPEC_PATH, Spec};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+const GENERATED_DIR: &str = "gyro-sim/src/generated";
+const USAGE: &str = "usage: cargo xtask gen [--spec PATH] [--check]";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("gen") => match gen_command(&args[1..]) {
+            Ok(code) => code,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+        _ => {
+            eprintln!("{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_owned()
+}
+
+fn gen_command(args: &[String]) -> Result<ExitCode, String> {
+    let mut spec_arg: Option<String> = None;
+    let mut check = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--check" => check = true,
+            "--spec" => {
+                let v = it
+                    .next()
+                    .ok_or("--spec needs a path (expected --spec PATH)")?;
+                spec_arg = Some(v.clone());
+            }
+            other => return Err(format!("unknown argument `{other}`; {USAGE}")),
+        }
+    }
+    let root = workspace_root();
+    let out_dir = root.join(GENERATED_DIR);
+    // Without --spec, check against the spec the checked-in files say they came from.
+    let spec_path = match (&spec_arg, check) {
+        (Some(p), _) => p.clone(),
+        (None, true) => recorded_spec(&out_dir).unwrap_or_else(|| DEFAULT_SPEC_PATH.to_owned()),
+        (None, false) => DEFAULT_SPEC_PATH.to_owned(),
+    };
+    let full_path = if Path::new(&spec_path).is_absolute() {
+        PathBuf::from(&spec_path)
+    } else {
+        std::env::current_dir()
+            .map_err(|e| e.to_string())?
+            .join(&spec_path)
+    };
+    let shown = display_path(&root, &full_path);
+    let bytes =
+        std::fs::read(&full_path).map_err(|e| format!("{shown}: cannot read the spec: {e}"))?;
+    let text = String::from_utf8(bytes.clone()).map_err(|_| format!("{shown}: not UTF-8"))?;
+    let spec = Spec::from_toml_str(&text, &shown).map_err(|e| e.to_string())?;
+
+    let start = Instant::now();
+    let (files, models) =
+        generate(&spec, &SpecSource::new(&shown, &bytes)).map_err(|e| format!("{shown}: {e}"))?;
+    for d in [&models.specialised, &models.parametric] {
+        for kind in codegen::ModelKind::ALL {
+            let m = d.model(kind);
+            let once = if m.ops_once.total() > 0 {
+                format!(" + {} once", m.ops_once)
+            } else {
+                String::new()
+            };
+            println!(
+                "  {:<8} {:<11} {}{once}",
+                kind.name(),
+                m.flavour.name(),
+                m.ops
+            );
+        }
+    }
+    let mut stale = Vec::new();
+    for f in &files {
+        let path = out_dir.join(&f.name);
+        if ensure_file_contents(&path, &f.contents, check)? {
+            stale.push(display_path(&root, &path));
+        }
+    }
+    let elapsed = start.elapsed();
+    println!(
+        "derived in {:.1} ms (route 1, all models, both flavours), emitted and compared in {:.1} ms",
+        models.total_time.as_secs_f64() * 1e3,
+        (elapsed - models.total_time).as_secs_f64() * 1e3
+    );
+    if check && !stale.is_empty() {
+        eprintln!("stale generated files (they differ from what {shown} produces):");
+        for s in &stale {
+            eprintln!("  {s}");
+        }
+        let cmd = if spec_path == DEFAULT_SPEC_PATH {
+            "cargo xtask gen".to_owned()
+        } else {
+            format!("cargo xtask gen --spec {spec_path}")
+        };
+        eprintln!("run `{cmd}` and commit the result");
+        return Ok(ExitCode::from(1));
+    }
+    for s in &stale {
+        println!("wrote {s}");
+    }
+    if stale.is_empty() {
+        println!("generated files are up to date");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes `contents` to `path` unless it already holds them; in check mode writes
+/// nothing. Returns whether the file was (or would be) changed. Writes go to a temporary
+/// file renamed into place, so an interrupted run leaves no half-written source.
+fn ensure_file_contents(path: &Path, contents: &str, check: bool) -> Result<bool, String> {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == contents) {
+        return Ok(false);
+    }
+    if check {
+        return Ok(true);
+    }
+    let dir = path.parent().expect("a generated file has a directory");
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let tmp = path.with_extension("rs.tmp");
+    std::fs::write(&tmp, contents).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(true)
+}
+
+/// The spec path named in the preamble of the generated `mod.rs`, if any.
+fn recorded_spec(out_dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(out_dir.join("mod.rs")).ok()?;
+    let line = text.lines().next()?;
+    let rest = line.split_once(" from ")?.1;
+    Some(rest.split_once(" (sha256")?.0.to_owned())
+}
+
+/// A path relative to the workspace root when it is inside it, with `/` separators.
+fn display_path(root: &Path, path: &Path) -> String {
+    let p = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
+    let r = std::fs::canonicalize(root).unwrap_or_else(|_| root.to_owned());
+    match p.strip_prefix(&r) {
+        Ok(rel) => rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy())
+            .collect::<Vec<_>>()
+            .join("/"),
+        Err(_) => p.display().to_string(),
+    }
+}

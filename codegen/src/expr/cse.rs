@@ -18,7 +18,7 @@
 //! assert_eq!(cse.bindings, vec![s]);     // sin x is used twice
 //! ```
 
-use super::eval::{children, topological};
+use super::eval::{children, topological, topological_until};
 use super::pool::{ExprId, Node, Pool, SymbolId};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::fmt;
@@ -90,20 +90,43 @@ pub struct Cse {
     pub roots: Vec<ExprId>,
 }
 
+/// A model with its parameter-only work moved out: see [`Pool::hoist_invariants`].
+#[derive(Clone, Debug, Default)]
+pub struct Hoisted {
+    /// The roots rewritten over placeholders.
+    pub roots: Vec<ExprId>,
+    /// The values computed once per parameter set, in dependency order: each is a
+    /// placeholder symbol (with its definition), a parameter symbol, or an invariant
+    /// compound node read directly by the per-evaluation code.
+    pub constants: Vec<(ExprId, ExprId)>,
+    /// Operations per evaluation, the constants being precomputed.
+    pub per_eval: OpCount,
+    /// Operations of computing the constants.
+    pub once: OpCount,
+}
+
 impl Pool {
     /// Counts the operations of evaluating `roots` with every shared node computed once.
     pub fn op_count(&self, roots: &[ExprId]) -> OpCount {
+        self.op_count_with(roots, &FxHashSet::default())
+    }
+
+    /// Counts operations, the nodes of `given` being available values (not computed).
+    pub fn op_count_with(&self, roots: &[ExprId], given: &FxHashSet<ExprId>) -> OpCount {
         let mut count = OpCount::default();
         let mut angles = FxHashSet::default();
-        let order = topological(self, roots);
+        let order = topological_until(self, roots, given);
         // Negative powers used outside products (or as roots) need a division of their own.
         let mut standalone: FxHashSet<ExprId> = roots.iter().copied().collect();
         for &p in &order {
-            if !matches!(self.node(p), Node::Mul(_)) {
+            if !given.contains(&p) && !matches!(self.node(p), Node::Mul(_)) {
                 standalone.extend(children(self.node(p)));
             }
         }
         for e in order {
+            if given.contains(&e) {
+                continue;
+            }
             match self.node(e) {
                 Node::Num(_) | Node::Sym(_) => {}
                 Node::Add(ts) => count.adds += ts.len() - 1,
@@ -112,7 +135,7 @@ impl Pool {
                     for &f in fs.iter() {
                         match *self.node(f) {
                             Node::Num(n) if n.to_f64() == -1.0 => {}
-                            Node::Pow(_, k) if k < 0 => den += 1,
+                            Node::Pow(_, k) if k < 0 && !given.contains(&f) => den += 1,
                             _ => num += 1,
                         }
                     }
@@ -122,7 +145,7 @@ impl Pool {
                     }
                 }
                 Node::Pow(_, k) => {
-                    // Inside a product a negative power is part of the denominator there.
+                    // Inside a product a negative power is part of that product's division.
                     count.muls += power_muls(k.unsigned_abs());
                     if *k < 0 && standalone.contains(&e) {
                         count.divs += 1;
@@ -139,8 +162,7 @@ impl Pool {
     }
 
     /// The nodes below `roots` that depend on none of the `varying` symbols: in a
-    /// parametric model these are functions of the parameters alone, computed once per
-    /// parameter set rather than once per evaluation.
+    /// parametric model these are functions of the parameters alone.
     pub fn invariant_nodes(&self, roots: &[ExprId], varying: &[SymbolId]) -> FxHashSet<ExprId> {
         let mut invariant = FxHashSet::default();
         for e in topological(self, roots) {
@@ -156,32 +178,113 @@ impl Pool {
         invariant
     }
 
-    /// Operations per evaluation when the invariant nodes (see [`Pool::invariant_nodes`])
-    /// are precomputed, and the operations of that precomputation.
-    pub fn op_count_split(&self, roots: &[ExprId], varying: &[SymbolId]) -> (OpCount, OpCount) {
+    /// Moves parameter-only work out of the per-evaluation code. Products and sums
+    /// mix invariant and varying operands (`m_p l_p g sin θ`); the invariant operands of
+    /// each are gathered into one placeholder symbol (`m_p l_p g`), computed once per
+    /// parameter set. Placeholders are named after their definition's node, so hoisting
+    /// in several models of one pool never confuses two definitions.
+    ///
+    /// ```
+    /// use codegen::expr::Pool;
+    /// let mut p = Pool::new();
+    /// let (m, l, x) = (p.symbol("m"), p.symbol("l"), p.symbol("x"));
+    /// let s = p.sin(x);
+    /// let e = p.mul(&[m, l, s]);
+    /// let vx = p.as_symbol(x).unwrap();
+    /// let h = p.hoist_invariants(&[e], &[vx]);
+    /// assert_eq!(h.per_eval.muls, 1);        // k · sin x
+    /// assert_eq!(h.once.muls, 1);            // k = m l
+    /// ```
+    pub fn hoist_invariants(&mut self, roots: &[ExprId], varying: &[SymbolId]) -> Hoisted {
         let invariant = self.invariant_nodes(roots, varying);
-        // The frontier: invariant nodes used by a varying parent, or roots themselves.
-        let mut frontier: Vec<ExprId> = Vec::new();
+        let mut memo: FxHashMap<ExprId, ExprId> = FxHashMap::default();
+        let mut definitions: FxHashMap<ExprId, ExprId> = FxHashMap::default();
         for e in topological(self, roots) {
-            if invariant.contains(&e) {
-                continue;
+            let rebuilt = if invariant.contains(&e) {
+                e
+            } else {
+                let node = self.node(e).clone();
+                let kids: Vec<ExprId> = children(&node).iter().map(|c| memo[c]).collect();
+                match node {
+                    Node::Add(_) | Node::Mul(_) => {
+                        let is_add = matches!(node, Node::Add(_));
+                        let (inv, var): (Vec<ExprId>, Vec<ExprId>) = kids
+                            .iter()
+                            .partition(|c| self.is_invariant_leaf(**c, &invariant, &definitions));
+                        let mut operands = var;
+                        if inv.len() >= 2 {
+                            let def = if is_add {
+                                self.add(&inv)
+                            } else {
+                                self.mul(&inv)
+                            };
+                            let name = format!("__k{}", def.index());
+                            let k = self.symbol(&name);
+                            definitions.insert(k, def);
+                            operands.push(k);
+                        } else {
+                            operands.extend(inv);
+                        }
+                        if is_add {
+                            self.add(&operands)
+                        } else {
+                            self.mul(&operands)
+                        }
+                    }
+                    Node::Pow(_, k) => self.pow(kids[0], k),
+                    Node::Sin(_) => self.sin(kids[0]),
+                    Node::Cos(_) => self.cos(kids[0]),
+                    Node::Num(_) | Node::Sym(_) => e,
+                }
+            };
+            memo.insert(e, rebuilt);
+        }
+        let new_roots: Vec<ExprId> = roots.iter().map(|r| memo[r]).collect();
+        // The constants: invariant operands (or placeholders) read by varying nodes.
+        let mut given: FxHashSet<ExprId> = FxHashSet::default();
+        let mut constants = Vec::new();
+        for e in topological_until(self, &new_roots, &FxHashSet::default()) {
+            let reads_invariant = |c: &ExprId| {
+                self.is_invariant_leaf(*c, &invariant, &definitions)
+                    && !matches!(self.node(*c), Node::Num(_))
+            };
+            let is_varying = !self.is_invariant_leaf(e, &invariant, &definitions);
+            let mut reads: Vec<ExprId> = if is_varying {
+                children(self.node(e))
+                    .into_iter()
+                    .filter(reads_invariant)
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            if new_roots.contains(&e) && reads_invariant(&e) {
+                reads.push(e);
             }
-            for c in children(self.node(e)) {
-                if invariant.contains(&c) && !frontier.contains(&c) {
-                    frontier.push(c);
+            for c in reads {
+                if given.insert(c) {
+                    let def = definitions.get(&c).copied().unwrap_or(c);
+                    constants.push((c, def));
                 }
             }
         }
-        let once = self.op_count(&frontier);
-        let total = self.op_count(roots);
-        let sub = |a: usize, b: usize| a.saturating_sub(b);
-        let per_eval = OpCount {
-            adds: sub(total.adds, once.adds),
-            muls: sub(total.muls, once.muls),
-            divs: sub(total.divs, once.divs),
-            trig: sub(total.trig, once.trig),
-        };
-        (per_eval, once)
+        let per_eval = self.op_count_with(&new_roots, &given);
+        let defs: Vec<ExprId> = constants.iter().map(|&(_, d)| d).collect();
+        let once = self.op_count(&defs);
+        Hoisted {
+            roots: new_roots,
+            constants,
+            per_eval,
+            once,
+        }
+    }
+
+    fn is_invariant_leaf(
+        &self,
+        e: ExprId,
+        invariant: &FxHashSet<ExprId>,
+        definitions: &FxHashMap<ExprId, ExprId>,
+    ) -> bool {
+        invariant.contains(&e) || definitions.contains_key(&e)
     }
 
     /// The schedule and `let` bindings for emitting `roots`.

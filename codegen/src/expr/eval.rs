@@ -35,6 +35,15 @@ pub struct Evaluator {
 
 /// All compound and leaf nodes reachable from `roots`, children before parents.
 pub(crate) fn topological(pool: &Pool, roots: &[ExprId]) -> Vec<ExprId> {
+    topological_until(pool, roots, &rustc_hash::FxHashSet::default())
+}
+
+/// Like [`topological`], without descending below the nodes of `stop`.
+pub(crate) fn topological_until(
+    pool: &Pool,
+    roots: &[ExprId],
+    stop: &rustc_hash::FxHashSet<ExprId>,
+) -> Vec<ExprId> {
     let mut seen = vec![false; pool.len()];
     let mut order = Vec::new();
     let mut stack: Vec<(ExprId, bool)> = roots.iter().rev().map(|&r| (r, false)).collect();
@@ -48,6 +57,9 @@ pub(crate) fn topological(pool: &Pool, roots: &[ExprId]) -> Vec<ExprId> {
         }
         seen[e.index()] = true;
         stack.push((e, true));
+        if stop.contains(&e) {
+            continue;
+        }
         for &c in children(pool.node(e)).iter().rev() {
             if !seen[c.index()] {
                 stack.push((c, false));

@@ -20,7 +20,7 @@ pub mod pool;
 pub mod subst;
 pub mod taylor;
 
-pub use cse::{Cse, OpCount};
+pub use cse::{Cse, Hoisted, OpCount};
 pub use eval::Evaluator;
 pub use number::Number;
 pub use pool::{Display, ExprId, Node, Pool, SymbolId, TimeDependence};

@@ -163,6 +163,11 @@ impl Pool {
         self.intern(Node::Sym(s))
     }
 
+    /// The expression of a symbol, if it was ever built (without building it).
+    pub fn symbol_expr(&self, s: SymbolId) -> Option<ExprId> {
+        self.interner.get(&Node::Sym(s)).copied()
+    }
+
     /// Looks a symbol up by name.
     pub fn symbol_named(&self, name: &str) -> Option<SymbolId> {
         self.symbol_names.get(name).copied()

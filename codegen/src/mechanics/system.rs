@@ -31,6 +31,20 @@ pub struct Parameter {
     pub meaning: String,
     pub value: f64,
     pub symbol: SymbolId,
+    /// Where in a spec the number lives.
+    pub source: Source,
+}
+
+/// The spec field a parameter comes from (body index, component index).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    Gravity,
+    Friction,
+    R0(usize),
+    Mass(usize),
+    Inertia(usize, usize),
+    Offset(usize, usize),
+    SpinRate(usize),
 }
 
 /// A time-varying coordinate with its first two derivatives.
@@ -121,7 +135,7 @@ struct Numbers {
 
 impl Numbers {
     /// A spec number: a constant, or a named parameter.
-    fn number(&mut self, name: &str, meaning: &str, value: f64) -> ExprId {
+    fn number(&mut self, name: &str, meaning: &str, value: f64, source: Source) -> ExprId {
         match self.flavour {
             Flavour::Specialised => self.pool.float(value),
             Flavour::Parametric => {
@@ -132,20 +146,24 @@ impl Numbers {
                     meaning: meaning.to_owned(),
                     value,
                     symbol,
+                    source,
                 });
                 e
             }
         }
     }
 
-    fn vector(&mut self, prefix: &str, meaning: &str, v: [f64; 3]) -> [ExprId; 3] {
+    fn vector(
+        &mut self,
+        prefix: &str,
+        meaning: &str,
+        v: [f64; 3],
+        source: impl Fn(usize) -> Source,
+    ) -> [ExprId; 3] {
         [0, 1, 2].map(|k| {
             let ax = ["x", "y", "z"][k];
-            self.number(
-                &format!("{prefix}_{ax}"),
-                &format!("{meaning} ({ax})"),
-                v[k],
-            )
+            let name = format!("{prefix}_{ax}");
+            self.number(&name, &format!("{meaning} ({ax})"), v[k], source(k))
         })
     }
 }
@@ -169,9 +187,19 @@ impl System {
             flavour,
             parameters: Vec::new(),
         };
-        let gravity = n.number("g", "gravity g, m/s²", spec.model.gravity);
-        let friction = n.number("c_f", "friction c_f, N m s/rad", spec.pto.friction);
-        let r0 = n.vector("r0", "r0 = O' to G, platform axes, m", spec.gimbal.r0);
+        let gravity = n.number("g", "gravity g, m/s²", spec.model.gravity, Source::Gravity);
+        let friction = n.number(
+            "c_f",
+            "friction c_f, N m s/rad",
+            spec.pto.friction,
+            Source::Friction,
+        );
+        let r0 = n.vector(
+            "r0",
+            "r0 = O' to G, platform axes, m",
+            spec.gimbal.r0,
+            Source::R0,
+        );
         let mut used: Vec<String> = Vec::new();
         let mut bodies = Vec::new();
         for (i, b) in spec.body.iter().enumerate() {
@@ -184,21 +212,25 @@ impl System {
                 &format!("m_{id}"),
                 &format!("mass of {}, kg", b.name),
                 b.mass,
+                Source::Mass(i),
             );
             let inertia = n.vector(
                 &format!("i_{id}"),
                 &format!("principal inertia of {} about its CoG, kg m²", b.name),
                 b.inertia,
+                |k| Source::Inertia(i, k),
             );
             let offset = n.vector(
                 &format!("rho_{id}"),
                 &format!("CoG of {} from G, m", b.name),
                 b.offset,
+                |k| Source::Offset(i, k),
             );
             let spin = match &b.spin {
                 Some(s) => {
                     let meaning = format!("spin rate of {}, rad/s", b.name);
-                    let rate = n.number(&format!("spin_{id}"), &meaning, s.rate);
+                    let rate =
+                        n.number(&format!("spin_{id}"), &meaning, s.rate, Source::SpinRate(i));
                     s.axis.map(|a| {
                         let a = n.pool.float(a);
                         n.pool.mul(&[a, rate])

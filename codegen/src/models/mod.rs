@@ -1,7 +1,7 @@
 //! The four models of design §4, each an engine expression plus the runtime inputs it
 //! reads, in two flavours (specialised and parametric).
 
-use crate::expr::{ExprId, OpCount, SymbolId, TaylorError, Truncation};
+use crate::expr::{ExprId, Hoisted, OpCount, SymbolId, TaylorError, Truncation};
 use crate::mechanics::{
     EquationOfMotion, Flavour, Kinematics, System, energy, plain_lagrange, quasi_coordinates,
 };
@@ -53,6 +53,8 @@ pub struct Model {
     pub ops: OpCount,
     /// Operations of that precomputation (zero for the specialised flavour).
     pub ops_once: OpCount,
+    /// The outputs with the parameter-only work moved out, as emitted.
+    pub hoisted: Hoisted,
 }
 
 /// Everything derived for one flavour.
@@ -176,11 +178,11 @@ pub fn derive_flavour(spec: &Spec, flavour: Flavour) -> Result<Derivation, Deriv
         &kinematics.gimbal_rotation,
     );
 
-    let make = |sys: &System, kind, outputs: Vec<ExprId>| model(sys, kind, flavour, outputs);
-    let full = make(&sys, ModelKind::Full, vec![f]);
-    let linear = make(&sys, ModelKind::Linear, vec![linear]);
-    let mathieu = make(&sys, ModelKind::Mathieu, vec![mathieu]);
-    let jacobian = make(&sys, ModelKind::Jacobian, vec![d_eps, d_rate]);
+    let make = |sys: &mut System, kind, outputs: Vec<ExprId>| model(sys, kind, flavour, outputs);
+    let full = make(&mut sys, ModelKind::Full, vec![f]);
+    let linear = make(&mut sys, ModelKind::Linear, vec![linear]);
+    let mathieu = make(&mut sys, ModelKind::Mathieu, vec![mathieu]);
+    let jacobian = make(&mut sys, ModelKind::Jacobian, vec![d_eps, d_rate]);
     let models_time = start.elapsed() - route1_time;
     Ok(Derivation {
         system: sys,
@@ -197,7 +199,7 @@ pub fn derive_flavour(spec: &Spec, flavour: Flavour) -> Result<Derivation, Deriv
     })
 }
 
-fn model(sys: &System, kind: ModelKind, flavour: Flavour, outputs: Vec<ExprId>) -> Model {
+fn model(sys: &mut System, kind: ModelKind, flavour: Flavour, outputs: Vec<ExprId>) -> Model {
     let runtime: Vec<SymbolId> = sys
         .inputs
         .all()
@@ -211,14 +213,15 @@ fn model(sys: &System, kind: ModelKind, flavour: Flavour, outputs: Vec<ExprId>) 
         .into_iter()
         .filter(|e| used.contains(e))
         .collect();
-    let (ops, ops_once) = sys.pool.op_count_split(&outputs, &runtime);
+    let hoisted = sys.pool.hoist_invariants(&outputs, &runtime);
     Model {
         kind,
         flavour,
         outputs,
         inputs,
-        ops,
-        ops_once,
+        ops: hoisted.per_eval,
+        ops_once: hoisted.once,
+        hoisted,
     }
 }
 
