@@ -1,0 +1,227 @@
+//! Prescribed platform motion Φ(t) = (δ, θ, ψ)(t): roll δ, pitch θ, yaw ψ (rad), with their
+//! exact rates Φ̇ and accelerations Φ̈ (design §2, §7).
+//!
+//! Three excitations implement [`Excitation`]:
+//!
+//! - [`Harmonic`] — each axis `A cos(ω_r t)`, ω_r = 2π/T, one period T for all axes (the
+//!   paper's regular waves; CLI `--roll-deg/--pitch-deg/--yaw-deg`, `--period`).
+//! - [`Chirp`] — a linear sweep between two periods over `[0, duration]`, frequency or period
+//!   linear in time, with the exact phase integral (CLI `--chirp up|down`, `--period-range`,
+//!   `--sweep`). The paper sweeps periods 3–15 s over 30,000 s.
+//! - [`Irregular`] — pitch from a JONSWAP-shaped spectrum with seeded random phases (beyond the
+//!   paper); the realization's variance matches the spectrum's m0.
+//!
+//! The simulator calls [`Excitation::motion`] at every right-hand-side evaluation, so the
+//! implementations do one `sin_cos` per shared phase (harmonic, chirp) or per spectral
+//! component (irregular) and nothing else that is expensive.
+
+mod chirp;
+mod harmonic;
+mod irregular;
+
+pub use chirp::{Chirp, Direction, Sweep};
+pub use harmonic::Harmonic;
+pub use irregular::{Irregular, Jonswap, SplitMix64};
+
+use crate::model::PlatformMotion;
+
+/// Index of roll δ in [`PlatformMotion`] arrays.
+pub const ROLL: usize = 0;
+/// Index of pitch θ in [`PlatformMotion`] arrays.
+pub const PITCH: usize = 1;
+/// Index of yaw ψ in [`PlatformMotion`] arrays.
+pub const YAW: usize = 2;
+
+/// A prescribed platform motion Φ(t) = (δ, θ, ψ)(t).
+pub trait Excitation: Send + Sync {
+    /// Angles Φ (rad), rates Φ̇ (rad/s) and accelerations Φ̈ (rad/s²) at time `t` (s).
+    /// Called for every right-hand-side evaluation: implementations keep it cheap.
+    fn motion(&self, t: f64) -> PlatformMotion;
+
+    /// The instantaneous forcing period (s) at time `t`: T for a harmonic excitation, the
+    /// chirp's 1/f(t), the peak period T_p for an irregular sea. Used to size averaging
+    /// windows (e.g. the 24-period moving mean of power) and for stroboscopic sampling.
+    fn forcing_period(&self, t: f64) -> f64;
+
+    /// Times in `[t0, t1]` (ascending) of the maxima of the prescribed pitch θ(t): the
+    /// stroboscopic instants at which ε̇_m is sampled (design §7).
+    ///
+    /// The default scans θ̇ with a step of 1/64 of the forcing period and refines each
+    /// `+ → −` sign change of θ̇ by a safeguarded Newton iteration; [`Harmonic`] and [`Chirp`]
+    /// override it with closed forms.
+    fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
+        scan_pitch_maxima(self, t0, t1, |t| self.forcing_period(t) / 64.0)
+    }
+}
+
+impl<E: Excitation + ?Sized> Excitation for &E {
+    fn motion(&self, t: f64) -> PlatformMotion {
+        (**self).motion(t)
+    }
+    fn forcing_period(&self, t: f64) -> f64 {
+        (**self).forcing_period(t)
+    }
+    fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
+        (**self).pitch_maxima(t0, t1)
+    }
+}
+
+impl<E: Excitation + ?Sized> Excitation for Box<E> {
+    fn motion(&self, t: f64) -> PlatformMotion {
+        (**self).motion(t)
+    }
+    fn forcing_period(&self, t: f64) -> f64 {
+        (**self).forcing_period(t)
+    }
+    fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
+        (**self).pitch_maxima(t0, t1)
+    }
+}
+
+/// An excitation parameter out of range. The message names the parameter (by its CLI flag
+/// where there is one), what was expected and what was found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field}: expected {expected}, found {found}")]
+pub struct ExcitationError {
+    /// The parameter, e.g. `period`, `period-range`, `duration`, `pitch amplitude`.
+    pub field: &'static str,
+    /// What a valid value looks like.
+    pub expected: &'static str,
+    /// The offending value, formatted.
+    pub found: String,
+}
+
+impl ExcitationError {
+    pub(crate) fn new(field: &'static str, expected: &'static str, found: impl ToString) -> Self {
+        Self {
+            field,
+            expected,
+            found: found.to_string(),
+        }
+    }
+}
+
+/// Checks `x` is finite and strictly positive.
+pub(crate) fn positive(field: &'static str, x: f64) -> Result<f64, ExcitationError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(ExcitationError::new(field, "a finite number > 0", x))
+    }
+}
+
+/// Checks every amplitude is finite.
+pub(crate) fn finite_amplitudes(amplitude: [f64; 3]) -> Result<[f64; 3], ExcitationError> {
+    const NAMES: [&str; 3] = ["roll amplitude", "pitch amplitude", "yaw amplitude"];
+    for (a, name) in amplitude.iter().zip(NAMES) {
+        if !a.is_finite() {
+            return Err(ExcitationError::new(name, "a finite angle (rad)", a));
+        }
+    }
+    Ok(amplitude)
+}
+
+/// Pitch maxima in `[t0, t1]` by scanning θ̇ with a step `step(t)` and refining every
+/// `+ → −` sign change of θ̇ (Newton on θ̇ with derivative θ̈, kept inside the bracket,
+/// bisection when Newton leaves it).
+pub(crate) fn scan_pitch_maxima<E: Excitation + ?Sized>(
+    e: &E,
+    t0: f64,
+    t1: f64,
+    step: impl Fn(f64) -> f64,
+) -> Vec<f64> {
+    let mut out = Vec::new();
+    if !(t0.is_finite() && t1.is_finite()) || t1 < t0 {
+        return out;
+    }
+    let mut a = t0;
+    let ma = e.motion(a);
+    let mut ra = ma.rate[PITCH];
+    if ra == 0.0 && ma.accel[PITCH] < 0.0 {
+        out.push(a);
+    }
+    while a < t1 {
+        let h = step(a);
+        if !(h.is_finite() && h > 0.0) {
+            break;
+        }
+        let b = (a + h).min(t1);
+        let rb = e.motion(b).rate[PITCH];
+        if ra > 0.0 && rb <= 0.0 {
+            out.push(refine_pitch_maximum(e, a, b));
+        }
+        a = b;
+        ra = rb;
+    }
+    out
+}
+
+/// The root of θ̇ in `(a, b]` given θ̇(a) > 0 ≥ θ̇(b): safeguarded Newton.
+fn refine_pitch_maximum<E: Excitation + ?Sized>(e: &E, mut a: f64, mut b: f64) -> f64 {
+    let mut t = 0.5 * (a + b);
+    for _ in 0..100 {
+        let m = e.motion(t);
+        let (r, dr) = (m.rate[PITCH], m.accel[PITCH]);
+        if r == 0.0 {
+            return t;
+        }
+        if r > 0.0 {
+            a = t;
+        } else {
+            b = t;
+        }
+        let newton = t - r / dr;
+        let next = if newton > a && newton < b {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        let tol = 8.0 * f64::EPSILON * t.abs().max(1.0);
+        if (next - t).abs() <= tol || b - a <= tol {
+            return next;
+        }
+        t = next;
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A trait object, boxed, still dispatches; the default maxima scan finds the harmonic
+    /// maxima that the closed form gives.
+    #[test]
+    fn default_scan_agrees_with_closed_form() {
+        struct Plain(Harmonic);
+        impl Excitation for Plain {
+            fn motion(&self, t: f64) -> PlatformMotion {
+                self.0.motion(t)
+            }
+            fn forcing_period(&self, t: f64) -> f64 {
+                self.0.forcing_period(t)
+            }
+        }
+        let h = Harmonic::new([0.0, 0.1, 0.0], 7.3).unwrap();
+        let boxed: Box<dyn Excitation> = Box::new(Plain(h.clone()));
+        let scanned = boxed.pitch_maxima(-1.0, 100.0);
+        let exact = h.pitch_maxima(-1.0, 100.0);
+        assert_eq!(scanned.len(), exact.len());
+        assert_eq!(exact.len(), 14); // t = 0, 7.3, …, 94.9
+        for (s, x) in scanned.iter().zip(&exact) {
+            assert!((s - x).abs() < 1e-9, "{s} vs {x}");
+        }
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let e = Harmonic::new([0.0, 0.1, 0.0], -1.0).unwrap_err();
+        assert_eq!(e.field, "period");
+        assert_eq!(
+            e.to_string(),
+            "period: expected a finite number > 0, found -1"
+        );
+        let e = Harmonic::new([0.0, f64::NAN, 0.0], 1.0).unwrap_err();
+        assert_eq!(e.field, "pitch amplitude");
+    }
+}
