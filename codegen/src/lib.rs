@@ -9,5 +9,6 @@ pub mod emit;
 pub mod expr;
 pub mod mechanics;
 pub mod models;
+pub mod tutorials;
 
 pub use models::{Derivation, DeriveError, Model, ModelKind, Models, derive};
