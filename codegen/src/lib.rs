@@ -2,7 +2,7 @@
 //!
 //! [`expr`] is the engine (it knows no physics), [`mechanics`] the frames, energies and
 //! the two derivation routes, [`models`] the full, linear, Mathieu and Jacobian models
-//! in their specialised and parametric flavours. [`derive`] is the entry point.
+//! in their specialised and parametric flavours. [`derive()`] is the entry point.
 
 pub mod check;
 pub mod emit;
