@@ -3,6 +3,7 @@
 //! It runs the equations of motion that `cargo xtask gen` writes into
 //! `src/generated/`, and never derives anything at run time.
 
+pub mod analysis;
 pub mod equations;
 pub mod excitation;
 #[rustfmt::skip]
@@ -10,4 +11,7 @@ pub mod generated;
 pub mod handwritten;
 pub mod integrate;
 pub mod model;
+pub mod output;
+pub mod plot;
 pub mod pto;
+pub mod simulate;
