@@ -41,6 +41,19 @@ fn route1(c: &mut Criterion) {
     g.finish();
 }
 
+/// What `cargo xtask gen` does, short of file I/O: derive every model in both
+/// flavours, emit the token streams and format them (target < 0.2 s with the compare).
+fn generation(c: &mut Criterion) {
+    let spec = Spec::default_spec();
+    let source =
+        codegen::emit::SpecSource::new("spec.toml", model_spec::DEFAULT_SPEC_TOML.as_bytes());
+    c.bench_function("generate/derive_emit_format", |b| {
+        b.iter_with_large_drop(|| {
+            codegen::emit::generate(black_box(&spec), &source).expect("generates")
+        })
+    });
+}
+
 fn route2(c: &mut Criterion) {
     let spec = Spec::default_spec();
     let mut g = c.benchmark_group("derive/route2");
@@ -63,6 +76,6 @@ criterion_group! {
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = route1, route2
+    targets = route1, generation, route2
 }
 criterion_main!(benches);
