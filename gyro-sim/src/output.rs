@@ -172,12 +172,19 @@ impl CsvWriter {
         self.temp.final_path()
     }
 
-    /// Flushes, syncs and renames the file onto its final path; returns the row count.
-    pub fn finish(self) -> io::Result<u64> {
+    /// Flushes and syncs the file, still under its temporary name; returns it for a later
+    /// [`TempFile::commit`], with the row count.
+    pub fn close(self) -> io::Result<(TempFile, u64)> {
         let CsvWriter { temp, w, rows } = self;
         let file = w.into_inner().map_err(|e| e.into_error())?;
         file.sync_all()?;
         drop(file);
+        Ok((temp, rows))
+    }
+
+    /// Flushes, syncs and renames the file onto its final path; returns the row count.
+    pub fn finish(self) -> io::Result<u64> {
+        let (temp, rows) = self.close()?;
         temp.commit()?;
         Ok(rows)
     }
@@ -291,7 +298,13 @@ mod tests {
         for (x, s) in cases {
             assert_eq!(format_f64(x), s, "{x:?}");
         }
-        for x in [std::f64::consts::PI, 1.0 / 3.0, -2.0e-7 / 3.0, 6.02e23, 0.1 + 0.2] {
+        for x in [
+            std::f64::consts::PI,
+            1.0 / 3.0,
+            -2.0e-7 / 3.0,
+            6.02e23,
+            0.1 + 0.2,
+        ] {
             let back: f64 = format_f64(x).parse().unwrap();
             assert_eq!(back.to_bits(), x.to_bits());
         }

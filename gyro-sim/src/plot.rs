@@ -283,9 +283,17 @@ pub fn write_png(
         path: path.display().to_string(),
         source,
     };
-    let temp = TempFile::new(final_path, ".png").map_err(|e| io(final_path, e))?;
+    let temp = png_temp_file(final_path).map_err(|e| io(final_path, e))?;
     render(temp.temp_path(), data, labels)?;
     temp.commit().map_err(|e| io(final_path, e))
+}
+
+/// The temporary file a PNG for `final_path` is rendered into (`.NAME.tmp-PID.png`):
+/// create it before a run to find out early whether the directory is writable, render
+/// into its [`TempFile::temp_path`] with [`render`], and commit it when everything else
+/// has succeeded.
+pub fn png_temp_file(final_path: &Path) -> std::io::Result<TempFile> {
+    TempFile::new(final_path, ".png")
 }
 
 /// Renders the figure into the PNG file `path` directly (its extension must be `.png`).
@@ -293,8 +301,7 @@ pub fn render(path: &Path, data: &PlotCollector, labels: &PlotLabels) -> Result<
     ensure_font()?;
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     draw_all(&root, data, labels).map_err(|e| PlotError::Draw(e.to_string()))?;
-    root.present()
-        .map_err(|e| PlotError::Draw(e.to_string()))?;
+    root.present().map_err(|e| PlotError::Draw(e.to_string()))?;
     Ok(())
 }
 
@@ -303,8 +310,8 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 const BLUE_: RGBColor = RGBColor(31, 119, 180);
 const ORANGE_: RGBColor = RGBColor(230, 110, 0);
 const RED_: RGBColor = RGBColor(200, 30, 40);
-const GRID: RGBColor = RGBColor(225, 225, 225);
-const GRID_BOLD: RGBColor = RGBColor(200, 200, 200);
+const GRID: RGBColor = RGBColor(243, 243, 243);
+const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
 const INK: RGBColor = RGBColor(40, 40, 40);
 
 fn draw_all<DB: DrawingBackend>(
@@ -325,7 +332,7 @@ where
     head.draw(&Text::new(
         labels.subtitle.clone(),
         (28, 56),
-        (FAMILY, 19).into_font().color(&RGBColor(90, 90, 90)),
+        (FAMILY, 20).into_font().color(&RGBColor(90, 90, 90)),
     ))?;
     let (left, right) = body.split_horizontally(1080);
     let (top, bottom) = left.split_vertically(479);
@@ -343,7 +350,7 @@ fn padded(range: Option<(f64, f64)>, include_zero: bool) -> (f64, f64) {
         hi = hi.max(0.0);
     }
     let span = hi - lo;
-    if !(span > 0.0) || !span.is_finite() {
+    if !span.is_finite() || span <= 0.0 {
         let c = if lo.is_finite() { lo } else { 0.0 };
         let w = c.abs().max(1.0) * 0.1;
         return (c - w, c + w);
@@ -360,18 +367,21 @@ fn time_range(data: &PlotCollector) -> (f64, f64) {
 }
 
 fn caption_style() -> TextStyle<'static> {
-    (FAMILY, 22).into_font().color(&INK)
+    (FAMILY, 24).into_font().color(&INK)
 }
 
 fn label_style() -> TextStyle<'static> {
-    (FAMILY, 17).into_font().color(&INK)
+    (FAMILY, 20).into_font().color(&INK)
 }
 
 fn axis_style() -> TextStyle<'static> {
-    (FAMILY, 15).into_font().color(&RGBColor(70, 70, 70))
+    (FAMILY, 16).into_font().color(&RGBColor(70, 70, 70))
 }
 
-fn draw_eps_dot<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &PlotCollector) -> DrawResult
+fn draw_eps_dot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &PlotCollector,
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -391,9 +401,14 @@ where
         .y_desc("dε/dt (rad/s)")
         .axis_desc_style(label_style())
         .label_style(axis_style())
+        .x_label_formatter(&|x| pretty(*x))
+        .y_label_formatter(&|y| pretty(*y))
         .draw()?;
     if lo < 0.0 && hi > 0.0 {
-        chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], RGBColor(150, 150, 150)))?;
+        chart.draw_series(LineSeries::new(
+            [(t0, 0.0), (t1, 0.0)],
+            RGBColor(150, 150, 150),
+        ))?;
     }
     chart.draw_series(LineSeries::new(
         data.eps_dot.points(),
@@ -412,7 +427,11 @@ where
 {
     let (t0, t1) = time_range(data);
     let max_w = data.power.range().map_or(0.0, |r| r.1);
-    let (scale, unit) = if max_w >= 1000.0 { (1e-3, "kW") } else { (1.0, "W") };
+    let (scale, unit) = if max_w >= 1000.0 {
+        (1e-3, "kW")
+    } else {
+        (1.0, "W")
+    };
     let range = data.power.range().map(|(a, b)| (a * scale, b * scale));
     let (lo, hi) = padded(range, true);
     let mut chart = ChartBuilder::on(area)
@@ -429,6 +448,8 @@ where
         .y_desc(format!("P ({unit})"))
         .axis_desc_style(label_style())
         .label_style(axis_style())
+        .x_label_formatter(&|x| pretty(*x))
+        .y_label_formatter(&|y| pretty(*y))
         .draw()?;
     chart
         .draw_series(LineSeries::new(
@@ -472,7 +493,11 @@ fn viridis(x: f64) -> RGBColor {
         (170, 220, 50),
         (253, 231, 37),
     ];
-    let x = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
+    let x = if x.is_finite() {
+        x.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let f = x * (C.len() - 1) as f64;
     let i = (f.floor() as usize).min(C.len() - 2);
     let r = f - i as f64;
@@ -509,6 +534,8 @@ where
         .y_desc("dε/dt (rad/s)")
         .axis_desc_style(label_style())
         .label_style(axis_style())
+        .x_label_formatter(&|x| pretty(*x))
+        .y_label_formatter(&|y| pretty(*y))
         .draw()?;
     let colour = |t: f64| viridis((t - t0) / (t1 - t0));
     if data.phase.is_complete() {
@@ -516,7 +543,10 @@ where
         chart.draw_series(pts.windows(2).filter_map(|w| {
             let (a, b) = (w[0], w[1]);
             ((a[0] - b[0]).abs() < std::f64::consts::PI).then(|| {
-                PathElement::new(vec![(a[0], a[1]), (b[0], b[1])], colour(a[2]).stroke_width(2))
+                PathElement::new(
+                    vec![(a[0], a[1]), (b[0], b[1])],
+                    colour(a[2]).stroke_width(2),
+                )
             })
         }))?;
     } else {
@@ -536,7 +566,11 @@ where
         }
         bar_area.draw(&Rectangle::new([(x0, y0), (x1, y1)], GRID_BOLD))?;
         let ts = axis_style();
-        bar_area.draw(&Text::new(format!("t = {} s", pretty(t0)), (x0, y1 + 6), ts.clone()))?;
+        bar_area.draw(&Text::new(
+            format!("t = {} s", pretty(t0)),
+            (x0, y1 + 6),
+            ts.clone(),
+        ))?;
         let end = format!("{} s", pretty(t1));
         let (tw, _) = bar_area.estimate_text_size(&end, &ts)?;
         bar_area.draw(&Text::new(end, (x1 - tw as i32, y1 + 6), ts.clone()))?;

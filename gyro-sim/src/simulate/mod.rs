@@ -161,8 +161,7 @@ impl<M: Model + ?Sized, E: Excitation + ?Sized> Rhs<'_, M, E> {
     #[inline(always)]
     pub fn eps_ddot(&self, t: f64, y: &State) -> f64 {
         let motion = self.excitation.motion(t);
-        self.model
-            .eps_ddot(y[0], y[1], &motion, self.pto.c_pto(t))
+        self.model.eps_ddot(y[0], y[1], &motion, self.pto.c_pto(t))
     }
 }
 

@@ -78,10 +78,16 @@ fn rk4_converges_at_order_four() {
     // Halving the step divides the change by about 2⁴ = 16. (h = 0.01 … 0.0025: below
     // that, the change reaches the round-off of the ~10⁴-step sums, ~1e-11.)
     let hs = [0.01, 0.005, 0.0025, 0.00125];
-    let runs: Vec<Vec<State>> = hs.iter().map(|&h| on_grid(Integrator::Rk4 { step: h }).0).collect();
+    let runs: Vec<Vec<State>> = hs
+        .iter()
+        .map(|&h| on_grid(Integrator::Rk4 { step: h }).0)
+        .collect();
     let p = observed_orders(&runs);
     eprintln!("RK4 observed orders {p:?}");
-    assert!(p.iter().all(|p| (3.4..4.4).contains(p)), "observed orders {p:?}");
+    assert!(
+        p.iter().all(|p| (3.4..4.4).contains(p)),
+        "observed orders {p:?}"
+    );
     // The trajectory is not trivial: ε travelled several radians.
     assert!(runs[3].iter().any(|y| y[0].abs() > 4.0));
 }
@@ -99,7 +105,10 @@ fn dop853_converges_at_order_eight() {
     assert_eq!(stats[1].accepted, 89);
     let p = observed_orders(&runs);
     eprintln!("DOP853 fixed-step observed orders {p:?}");
-    assert!(p.iter().all(|p| (7.5..9.7).contains(p)), "observed orders {p:?}");
+    assert!(
+        p.iter().all(|p| (7.5..9.7).contains(p)),
+        "observed orders {p:?}"
+    );
 }
 
 #[test]
@@ -125,20 +134,34 @@ fn dop853_adaptive_follows_the_tolerance() {
         let ys: Vec<f64> = ys.iter().map(|e| e.log10()).collect();
         let n = xs.len() as f64;
         let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
+        xs.iter()
+            .zip(&ys)
+            .map(|(x, y)| (x - mx) * (y - my))
+            .sum::<f64>()
             / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>()
     };
     let (error_slope, step_slope) = (slope(&errs), slope(&steps));
     eprintln!("tolerances {tols:?}\nerrors {errs:?}\nsteps {steps:?}");
     eprintln!("error slope {error_slope}, step slope {step_slope}");
-    assert!((0.75..1.2).contains(&error_slope), "error slope {error_slope}: {errs:?}");
-    assert!((-0.15..-0.09).contains(&step_slope), "step slope {step_slope}: {steps:?}");
+    assert!(
+        (0.75..1.2).contains(&error_slope),
+        "error slope {error_slope}: {errs:?}"
+    );
+    assert!(
+        (-0.15..-0.09).contains(&step_slope),
+        "step slope {step_slope}: {steps:?}"
+    );
     // Each halving of the tolerance adds steps as predicted.
     for tol in [1e-7, 1e-9, 1e-11] {
         let (_, a) = end_state(Integrator::dop853(2.0 * tol, 2.0 * tol));
         let (_, b) = end_state(Integrator::dop853(tol, tol));
         let r = b.accepted as f64 / a.accepted as f64;
-        assert!((1.02..1.2).contains(&r), "tol {tol}: steps {} → {}", a.accepted, b.accepted);
+        assert!(
+            (1.02..1.2).contains(&r),
+            "tol {tol}: steps {} → {}",
+            a.accepted,
+            b.accepted
+        );
     }
     // The error stays within a small multiple of the tolerance.
     for (tol, e) in tols.iter().zip(&errs) {
@@ -313,11 +336,23 @@ fn power_meter_matches_a_fine_grid() {
     .unwrap();
     assert_eq!(n, 20_001);
     let mean = sum / 20.0;
-    assert!((meter.mean_w() - mean).abs() < 1e-5 * mean, "{} vs {mean}", meter.mean_w());
+    assert!(
+        (meter.mean_w() - mean).abs() < 1e-5 * mean,
+        "{} vs {mean}",
+        meter.mean_w()
+    );
     assert!((meter.energy_j() - sum).abs() < 1e-5 * sum);
     // The extreme search finds the maximum at least as high as the grid's, and close.
-    assert!(meter.max_w() >= max * (1.0 - 1e-12), "{} vs {max}", meter.max_w());
-    assert!(meter.max_w() - max < 1e-6 * max, "{} vs {max}", meter.max_w());
+    assert!(
+        meter.max_w() >= max * (1.0 - 1e-12),
+        "{} vs {max}",
+        meter.max_w()
+    );
+    assert!(
+        meter.max_w() - max < 1e-6 * max,
+        "{} vs {max}",
+        meter.max_w()
+    );
     assert!(meter.t_max() > 0.0 && meter.t_max() <= 20.0);
 }
 
@@ -326,8 +361,13 @@ fn errors_carry_time_and_state() {
     let (m, e, cfg) = damped_case();
     let mut opts = Options::with_tolerances(1e-9, 1e-9);
     opts.max_steps = 50;
-    let err = run(&m, &e, &cfg.with_integrator(Integrator::Dop853(opts)), &mut no_observer)
-        .unwrap_err();
+    let err = run(
+        &m,
+        &e,
+        &cfg.with_integrator(Integrator::Dop853(opts)),
+        &mut no_observer,
+    )
+    .unwrap_err();
     assert!(matches!(err, IntegrateError::StepBudgetExceeded { .. }));
     let t = err.time().unwrap();
     assert!(t > 0.0 && t < 20.0);

@@ -1,0 +1,87 @@
+//! The paper's long run: a 30,000 s up-chirp (periods 15 → 3 s, frequency linear in time),
+//! 8° pitch, default spec with c_PTO = 4000 N m s/rad, full model in the specialised
+//! flavour, DOP853 at
+//! rtol = atol = 1e-9. Target: under 0.5 s.
+//!
+//! * `chirp_30000s/mean_power` — no files: the observer only feeds a [`PowerMeter`]
+//!   (Gauss–Legendre quadrature on the dense output, and the ε̇ extremes).
+//! * `chirp_30000s/csv_dt_0.1` — the same, plus 300,001 CSV rows streamed to a
+//!   temporary file (what `gyro-sim simulate --chirp up --duration 30000 --dt-out 0.1
+//!   --out FILE` does, minus argument parsing).
+
+use std::hint::black_box;
+use std::ops::ControlFlow;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gyro_sim::equations::{Equations, ModelChoice};
+use gyro_sim::excitation::{Chirp, Direction, Sweep};
+use gyro_sim::output::CsvWriter;
+use gyro_sim::pto::PtoLaw;
+use gyro_sim::simulate::{self, GridSampler, Integrator, PowerMeter, Run, Sample};
+use model_spec::Spec;
+
+const DURATION: f64 = 30_000.0;
+/// c_PTO, N m s/rad (the default spec has 0: no power to accumulate).
+const C_PTO: f64 = 4000.0;
+
+fn setup() -> (Equations, Chirp, Run) {
+    let spec = Spec::default_spec();
+    let model = Equations::new(&spec, "default", ModelChoice::Full).expect("default spec fits");
+    assert_eq!(simulate::flavour_name(&model), "specialised");
+    let chirp = Chirp::new(
+        [0.0, 8f64.to_radians(), 0.0],
+        (3.0, 15.0),
+        DURATION,
+        Direction::Up,
+        Sweep::Frequency,
+    )
+    .expect("valid chirp");
+    let cfg =
+        Run::new(DURATION, PtoLaw::Constant(C_PTO)).with_integrator(Integrator::dop853(1e-9, 1e-9));
+    (model, chirp, cfg)
+}
+
+fn chirp(c: &mut Criterion) {
+    let (model, waves, cfg) = setup();
+    let mut g = c.benchmark_group("chirp_30000s");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(1));
+
+    g.bench_function("mean_power", |b| {
+        b.iter(|| {
+            let mut meter = PowerMeter::new(cfg.pto);
+            let stats = simulate::run(&model, &waves, &cfg, &mut |step| {
+                meter.observe(step);
+                ControlFlow::Continue(())
+            })
+            .expect("the run succeeds");
+            black_box((stats.accepted, meter.mean_w()))
+        })
+    });
+
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("chirp.csv");
+    g.bench_function("csv_dt_0.1", |b| {
+        b.iter(|| {
+            let mut meter = PowerMeter::new(cfg.pto);
+            let mut grid = GridSampler::new(cfg.t0, 0.1, cfg.t_end);
+            let mut csv = CsvWriter::create(&path).expect("csv");
+            simulate::run(&model, &waves, &cfg, &mut |step| {
+                meter.observe(step);
+                grid.observe(step, |t, y| {
+                    csv.write(&Sample::new(t, y, &waves, &cfg.pto))
+                        .expect("write");
+                    ControlFlow::Continue(())
+                })
+            })
+            .expect("the run succeeds");
+            black_box(csv.finish().expect("finish"))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, chirp);
+criterion_main!(benches);

@@ -1,0 +1,469 @@
+//! Argument groups shared by the commands, and their validation into library types.
+//!
+//! Numbers are parsed by clap only as far as "is it a number" ([`Num`], [`Pair`] keep the
+//! text as typed, for messages); the ranges are checked here, before any file is
+//! touched, and each failure names the flag, what was expected and what was found:
+//! `--period: expected a positive number of seconds, found -1`.
+
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use model_spec::Spec;
+
+use super::CliError;
+use gyro_sim::equations::{Equations, ModelChoice};
+use gyro_sim::excitation::{Chirp, Direction, Harmonic, Sweep};
+use gyro_sim::integrate::Options;
+use gyro_sim::output::ExcitationSummary;
+use gyro_sim::pto::PtoLaw;
+use gyro_sim::simulate::Integrator;
+
+/// A number as typed on the command line: its value and its text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Num {
+    /// The parsed value (may be NaN or infinite: checked later, with the flag's name).
+    pub value: f64,
+    /// The text as typed.
+    pub text: String,
+}
+
+/// Clap value parser of [`Num`].
+pub fn num(s: &str) -> Result<Num, String> {
+    match s.trim().parse::<f64>() {
+        Ok(value) => Ok(Num {
+            value,
+            text: s.to_owned(),
+        }),
+        Err(_) => Err("expected a number".to_owned()),
+    }
+}
+
+/// Two numbers `A:B` as typed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pair {
+    /// A.
+    pub a: f64,
+    /// B.
+    pub b: f64,
+    /// The text as typed.
+    pub text: String,
+}
+
+/// Clap value parser of [`Pair`].
+pub fn pair(s: &str) -> Result<Pair, String> {
+    let err = || "expected two numbers A:B".to_owned();
+    let (a, b) = s.split_once(':').ok_or_else(err)?;
+    let a = a.trim().parse::<f64>().map_err(|_| err())?;
+    let b = b.trim().parse::<f64>().map_err(|_| err())?;
+    Ok(Pair {
+        a,
+        b,
+        text: s.to_owned(),
+    })
+}
+
+/// `value` if finite and > 0.
+pub fn positive(flag: &str, n: &Num, what: &str) -> Result<f64, CliError> {
+    if n.value.is_finite() && n.value > 0.0 {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(flag, what, &n.text))
+    }
+}
+
+/// `value` if finite.
+pub fn finite(flag: &str, n: &Num, what: &str) -> Result<f64, CliError> {
+    if n.value.is_finite() {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(flag, what, &n.text))
+    }
+}
+
+/// The `--model` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The exact equation of motion (generated).
+    Full,
+    /// First order in ε, ε̇ and the platform motion (generated).
+    Linear,
+    /// First order in the state and in the platform motion, with their products
+    /// (generated).
+    Mathieu,
+    /// The hand-written full model (the generated one's cross-check).
+    Handwritten,
+}
+
+impl ModelArg {
+    /// The library's choice.
+    pub fn choice(self) -> ModelChoice {
+        match self {
+            ModelArg::Full => ModelChoice::Full,
+            ModelArg::Linear => ModelChoice::Linear,
+            ModelArg::Mathieu => ModelChoice::Mathieu,
+            ModelArg::Handwritten => ModelChoice::HandWritten,
+        }
+    }
+}
+
+/// `--spec` and `--model`.
+#[derive(Debug, Args)]
+pub struct SpecArgs {
+    /// Spec file (TOML, design §6) [default: the embedded default spec,
+    /// model-spec/specs/horizontal-flywheel.toml]. Friction c_f and the default c_PTO
+    /// come from it.
+    #[arg(long, value_name = "PATH")]
+    pub spec: Option<PathBuf>,
+
+    /// Equation of motion.
+    #[arg(long, value_enum, default_value_t = ModelArg::Full)]
+    pub model: ModelArg,
+}
+
+/// A loaded spec and the equations for it.
+#[derive(Debug)]
+pub struct LoadedModel {
+    /// The spec.
+    pub spec: Spec,
+    /// Its name in messages: the path as typed, or the default's.
+    pub origin: String,
+    /// The equation of motion.
+    pub equations: Equations,
+}
+
+impl SpecArgs {
+    /// Reads and validates the spec (errors: the spec's `file:line:col: field: expected …,
+    /// found …`) and picks the equations (error: the structure does not fit the generated
+    /// code, naming `cargo xtask gen --spec PATH`).
+    pub fn load(&self) -> Result<LoadedModel, CliError> {
+        let (spec, origin) = match &self.spec {
+            Some(path) => (
+                Spec::from_path(path).map_err(|e| CliError::Usage(e.to_string()))?,
+                path.display().to_string(),
+            ),
+            None => (
+                Spec::default_spec(),
+                model_spec::DEFAULT_SPEC_PATH.to_owned(),
+            ),
+        };
+        let equations = Equations::new(&spec, &origin, self.model.choice())
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+        Ok(LoadedModel {
+            spec,
+            origin,
+            equations,
+        })
+    }
+}
+
+/// `--chirp` directions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ChirpArg {
+    /// Frequency upward: from period B to period A.
+    Up,
+    /// Frequency downward: from period A to period B.
+    Down,
+}
+
+/// `--sweep` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SweepArg {
+    /// The instantaneous frequency is linear in time.
+    Frequency,
+    /// The instantaneous period is linear in time.
+    Period,
+}
+
+/// The platform motion: amplitudes, and a period or a chirp.
+#[derive(Debug, Args)]
+pub struct ExcitationArgs {
+    /// Roll amplitude δ_a, degrees (roll = δ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub roll_deg: Num,
+
+    /// Pitch amplitude θ_a, degrees (pitch = θ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "8", value_parser = num, allow_hyphen_values = true)]
+    pub pitch_deg: Num,
+
+    /// Yaw amplitude ψ_a, degrees (yaw = ψ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub yaw_deg: Num,
+
+    /// Wave period T, s [default: 2π, i.e. ω_r = 1 rad/s]. Not with --chirp, whose
+    /// periods are --period-range.
+    #[arg(long, value_name = "T", value_parser = num, allow_hyphen_values = true, conflicts_with = "chirp")]
+    pub period: Option<Num>,
+
+    /// Sweep the period over the whole run instead: `up` goes from period B to period A
+    /// (frequency upward), `down` from A to B.
+    #[arg(long, value_enum, value_name = "DIR")]
+    pub chirp: Option<ChirpArg>,
+
+    /// The chirp's periods A:B, s, with 0 < A < B.
+    #[arg(long, value_name = "A:B", default_value = "3:15", value_parser = pair, allow_hyphen_values = true, requires = "chirp")]
+    pub period_range: Pair,
+
+    /// Which quantity the chirp makes linear in time.
+    #[arg(long, value_enum, default_value_t = SweepArg::Frequency, requires = "chirp")]
+    pub sweep: SweepArg,
+}
+
+/// A validated excitation.
+#[derive(Clone, Debug)]
+pub enum Waves {
+    /// Regular waves.
+    Harmonic(Harmonic),
+    /// A chirp over the run.
+    Chirp(Chirp),
+}
+
+/// The largest amplitude accepted, degrees.
+pub const MAX_AMPLITUDE_DEG: f64 = 90.0;
+
+impl ExcitationArgs {
+    /// The amplitudes `[roll, pitch, yaw]` in degrees, checked (finite, |A| ≤ 90).
+    pub fn amplitudes_deg(&self) -> Result<[f64; 3], CliError> {
+        let mut out = [0.0; 3];
+        for (i, (flag, n)) in [
+            ("--roll-deg", &self.roll_deg),
+            ("--pitch-deg", &self.pitch_deg),
+            ("--yaw-deg", &self.yaw_deg),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if !(n.value.is_finite() && n.value.abs() <= MAX_AMPLITUDE_DEG) {
+                return Err(CliError::flag(
+                    flag,
+                    "an amplitude in degrees with |A| ≤ 90",
+                    &n.text,
+                ));
+            }
+            out[i] = n.value;
+        }
+        Ok(out)
+    }
+
+    /// The period of the harmonic case, checked (> 0, finite), s.
+    pub fn period(&self) -> Result<f64, CliError> {
+        match &self.period {
+            None => Ok(TAU),
+            Some(n) => positive("--period", n, "a positive number of seconds"),
+        }
+    }
+
+    /// The chirp's period range, checked (0 < A < B, finite), s.
+    pub fn period_range(&self) -> Result<(f64, f64), CliError> {
+        let p = &self.period_range;
+        if p.a.is_finite() && p.b.is_finite() && p.a > 0.0 && p.a < p.b {
+            Ok((p.a, p.b))
+        } else {
+            Err(CliError::flag(
+                "--period-range",
+                "A:B with 0 < A < B (seconds)",
+                &p.text,
+            ))
+        }
+    }
+
+    /// The excitation for a run of `duration` s (the chirp spans it), and its summary.
+    pub fn build(&self, duration: f64) -> Result<(Waves, ExcitationSummary), CliError> {
+        let amp = self.amplitudes_deg()?;
+        let internal = |e: gyro_sim::excitation::ExcitationError| CliError::Usage(e.to_string());
+        match self.chirp {
+            None => {
+                let period = self.period()?;
+                let h = Harmonic::from_degrees(amp, period).map_err(internal)?;
+                let summary = ExcitationSummary {
+                    kind: "harmonic",
+                    amplitude_deg: amp,
+                    period_s: Some(period),
+                    direction: None,
+                    period_range_s: None,
+                    sweep: None,
+                };
+                Ok((Waves::Harmonic(h), summary))
+            }
+            Some(dir) => {
+                let range = self.period_range()?;
+                let direction = match dir {
+                    ChirpArg::Up => Direction::Up,
+                    ChirpArg::Down => Direction::Down,
+                };
+                let sweep = match self.sweep {
+                    SweepArg::Frequency => Sweep::Frequency,
+                    SweepArg::Period => Sweep::Period,
+                };
+                let c = Chirp::new(amp.map(f64::to_radians), range, duration, direction, sweep)
+                    .map_err(internal)?;
+                let summary = ExcitationSummary {
+                    kind: "chirp",
+                    amplitude_deg: amp,
+                    period_s: None,
+                    direction: Some(direction.to_string()),
+                    period_range_s: Some([range.0, range.1]),
+                    sweep: Some(sweep.to_string()),
+                };
+                Ok((Waves::Chirp(c), summary))
+            }
+        }
+    }
+}
+
+/// The PTO damping.
+#[derive(Debug, Args)]
+pub struct PtoArgs {
+    /// PTO damping c_PTO, N m s/rad, ≥ 0 [default: the spec's pto.damping].
+    #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true, conflicts_with = "c_pto_ramp")]
+    pub c_pto: Option<Num>,
+
+    /// Ramp c_PTO linearly from C0 at the start to C1 at the end of the run, N m s/rad,
+    /// both ≥ 0.
+    #[arg(long, value_name = "C0:C1", value_parser = pair, allow_hyphen_values = true)]
+    pub c_pto_ramp: Option<Pair>,
+}
+
+/// A checked PTO choice, before the spec is known.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PtoChoice {
+    /// The spec's damping.
+    FromSpec,
+    /// A constant.
+    Constant(f64),
+    /// A ramp over the run.
+    Ramp(f64, f64),
+}
+
+impl PtoArgs {
+    /// Checks the values (finite, ≥ 0).
+    pub fn validate(&self) -> Result<PtoChoice, CliError> {
+        if let Some(n) = &self.c_pto {
+            return if n.value.is_finite() && n.value >= 0.0 {
+                Ok(PtoChoice::Constant(n.value))
+            } else {
+                Err(CliError::flag(
+                    "--c-pto",
+                    "a damping ≥ 0 (N m s/rad)",
+                    &n.text,
+                ))
+            };
+        }
+        if let Some(p) = &self.c_pto_ramp {
+            let ok = |x: f64| x.is_finite() && x >= 0.0;
+            return if ok(p.a) && ok(p.b) {
+                Ok(PtoChoice::Ramp(p.a, p.b))
+            } else {
+                Err(CliError::flag(
+                    "--c-pto-ramp",
+                    "C0:C1 with both dampings ≥ 0 (N m s/rad)",
+                    &p.text,
+                ))
+            };
+        }
+        Ok(PtoChoice::FromSpec)
+    }
+}
+
+impl PtoChoice {
+    /// The law for a run starting at 0 over `duration` s, with the spec's default.
+    pub fn law(self, spec: &Spec, duration: f64) -> PtoLaw {
+        match self {
+            PtoChoice::FromSpec => PtoLaw::Constant(spec.pto.damping),
+            PtoChoice::Constant(c) => PtoLaw::Constant(c),
+            PtoChoice::Ramp(c0, c1) => PtoLaw::Ramp { c0, c1, duration },
+        }
+    }
+}
+
+/// `--integrator` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Adaptive Dormand–Prince 8(5,3) with order-7 dense output.
+    Dop853,
+    /// Classical fixed-step Runge–Kutta 4 (needs --step).
+    Rk4,
+}
+
+/// The integrator and its settings.
+#[derive(Debug, Args)]
+pub struct IntegratorArgs {
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Dop853)]
+    pub integrator: IntegratorArg,
+
+    /// Relative tolerance of DOP853 (> 2.3e-15, i.e. 10 machine epsilons).
+    #[arg(long, value_name = "TOL", default_value = "1e-9", value_parser = num, allow_hyphen_values = true, conflicts_with = "step")]
+    pub rtol: Num,
+
+    /// Absolute tolerance of DOP853 (> 0).
+    #[arg(long, value_name = "TOL", default_value = "1e-9", value_parser = num, allow_hyphen_values = true, conflicts_with = "step")]
+    pub atol: Num,
+
+    /// Step size of RK4, s.
+    #[arg(long, value_name = "H", value_parser = num, allow_hyphen_values = true, required_if_eq("integrator", "rk4"))]
+    pub step: Option<Num>,
+
+    /// Step budget of DOP853: the run fails (exit 1) after this many steps, accepted and
+    /// rejected, without reaching the end.
+    #[arg(long, value_name = "N", default_value_t = Options::default().max_steps, conflicts_with = "step")]
+    pub max_steps: u64,
+}
+
+impl IntegratorArgs {
+    /// The checked integrator.
+    pub fn build(&self) -> Result<Integrator, CliError> {
+        match self.integrator {
+            IntegratorArg::Dop853 => {
+                if self.step.is_some() {
+                    return Err(CliError::Usage(
+                        "--step: expected only with --integrator rk4 (DOP853 chooses its own steps)"
+                            .to_owned(),
+                    ));
+                }
+                let min_rtol = 10.0 * f64::EPSILON;
+                let rtol = &self.rtol;
+                if !(rtol.value.is_finite() && rtol.value > min_rtol) {
+                    return Err(CliError::flag(
+                        "--rtol",
+                        "a positive relative tolerance > 2.3e-15 (10 machine epsilons)",
+                        &rtol.text,
+                    ));
+                }
+                let atol = positive("--atol", &self.atol, "a positive absolute tolerance")?;
+                if self.max_steps == 0 {
+                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
+                }
+                let mut o = Options::with_tolerances(rtol.value, atol);
+                o.max_steps = self.max_steps;
+                Ok(Integrator::Dop853(o))
+            }
+            IntegratorArg::Rk4 => {
+                let n = self.step.as_ref().ok_or_else(|| {
+                    CliError::Usage(
+                        "--step: expected a step size with --integrator rk4, found none".to_owned(),
+                    )
+                })?;
+                let step = positive("--step", n, "a positive step size in seconds")?;
+                Ok(Integrator::Rk4 { step })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers() {
+        assert_eq!(num("-1.5").unwrap().value, -1.5);
+        assert_eq!(num(" 2 ").unwrap().text, " 2 ");
+        assert!(num("abc").is_err());
+        let p = pair("3:15").unwrap();
+        assert_eq!((p.a, p.b), (3.0, 15.0));
+        assert!(pair("3").is_err());
+        assert!(pair("3:x").is_err());
+        assert_eq!(pair("-1:2").unwrap().a, -1.0);
+    }
+}

@@ -1,0 +1,84 @@
+//! Command-line parsing (clap derive), validation and dispatch.
+//!
+//! * [`args`] — the argument groups shared by the commands (spec and model, excitation,
+//!   PTO, integrator) and their validation into library types;
+//! * [`simulate`] — `gyro-sim simulate`;
+//! * [`progress`] — the progress bar on stderr.
+//!
+//! Every error is a [`CliError`]: [`CliError::Usage`] (exit 2: a flag's value, a spec
+//! file, an output path) or [`CliError::Run`] (exit 1: the run itself failed). Clap's own
+//! errors (unknown flags, missing values, unknown `--model` names, conflicts) exit 2
+//! as clap prints them; `--help` and `--version` exit 0.
+
+pub mod args;
+pub mod progress;
+pub mod simulate;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Simulates the gyroscopic wave-energy harvester: a flywheel on a gimbal whose precession
+/// angle ε drives a power take-off, on a platform in prescribed roll, pitch and yaw.
+#[derive(Debug, Parser)]
+#[command(name = "gyro-sim", version, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// One time-domain run: CSV of the trajectory, PNG plot, JSON summary.
+    ///
+    /// Integrates the precession equation (DOP853 by default) under harmonic or chirped
+    /// platform motion and writes, as asked: the trajectory sampled every --dt-out
+    /// (CSV, columns t,eps,eps_dot,power_w,roll,pitch,yaw,c_pto; angles in radians), a
+    /// three-panel PNG (dε/dt, power, phase portrait), a one-object JSON summary on
+    /// stdout. Without --out, --plot or --json it prints a short summary.
+    Simulate(Box<simulate::SimulateArgs>),
+}
+
+/// Why a command failed.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: exit status 2.
+    Usage(String),
+    /// The run failed: exit status 1.
+    Run(String),
+}
+
+impl CliError {
+    /// A bad flag value: `FLAG: expected WHAT, found VALUE`.
+    pub fn flag(flag: &str, expected: &str, found: &str) -> CliError {
+        CliError::Usage(format!("{flag}: expected {expected}, found {found}"))
+    }
+}
+
+/// Parses the command line, runs the command, reports errors; returns the exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Clap formats usage errors (exit 2) and --help/--version (exit 0) itself.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    let result = match cli.command {
+        Command::Simulate(a) => simulate::main(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Run(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,442 @@
+//! `gyro-sim simulate`: one time-domain run (design §8).
+//!
+//! Order of work: every flag is checked; the spec is read and the equations picked; the
+//! temporary output files are created (so an unwritable directory is reported before the
+//! run); the run streams CSV rows and collects plot data; on success the files are
+//! renamed onto the requested paths, on failure they are removed — a failed run leaves
+//! the requested paths as they were.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use gyro_sim::equations::Equations;
+use gyro_sim::excitation::Excitation;
+use gyro_sim::integrate::{IntegrateError, Stats};
+use gyro_sim::model::Model;
+use gyro_sim::output::{CsvWriter, ExcitationSummary, FinalState, Summary, TempFile};
+use gyro_sim::plot::{self, PlotCollector, PlotLabels};
+use gyro_sim::pto::PtoLaw;
+use gyro_sim::simulate::{self, GridSampler, Integrator, PowerMeter, Run, Sample};
+
+use super::CliError;
+use super::args::{
+    ExcitationArgs, IntegratorArgs, Num, PtoArgs, SpecArgs, Waves, finite, num, positive,
+};
+use super::progress::Progress;
+
+/// The most CSV rows (or plot samples) one run may ask for.
+const MAX_ROWS: f64 = 1e9;
+
+/// The flags of `gyro-sim simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub excitation: ExcitationArgs,
+
+    #[command(flatten)]
+    pub pto: PtoArgs,
+
+    /// Length of the run, s.
+    #[arg(long, value_name = "S", default_value = "140", value_parser = num, allow_hyphen_values = true)]
+    pub duration: Num,
+
+    /// Output interval of the CSV and the plot, s: rows at t = k·S exactly, k = 0, 1, …
+    /// while t ≤ duration.
+    #[arg(long, value_name = "S", default_value = "0.01", value_parser = num, allow_hyphen_values = true)]
+    pub dt_out: Num,
+
+    /// Initial precession angle ε(0), rad.
+    #[arg(long, value_name = "R", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub eps0: Num,
+
+    /// Initial precession rate dε/dt(0), rad/s.
+    #[arg(long, value_name = "R", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub eps_dot0: Num,
+
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+
+    /// Write the trajectory as CSV: t,eps,eps_dot,power_w,roll,pitch,yaw,c_pto (s, rad,
+    /// rad/s, W, rad, rad, rad, N m s/rad).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+
+    /// Write a PNG figure: dε/dt(t), power(t) and the phase portrait.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+
+    /// Print a JSON summary (one object) on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// No progress bar and no notes on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Everything checked, ready to run.
+struct Plan {
+    equations: Equations,
+    spec_origin: String,
+    c_f: f64,
+    waves: Waves,
+    excitation: ExcitationSummary,
+    run: Run,
+    dt_out: f64,
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+    json: bool,
+    quiet: bool,
+}
+
+/// Runs the command.
+pub fn main(args: &SimulateArgs) -> Result<(), CliError> {
+    let plan = plan(args)?;
+    let report = match &plan.waves {
+        Waves::Harmonic(h) => execute(&plan, h)?,
+        Waves::Chirp(c) => execute(&plan, c)?,
+    };
+    let summary = summary(&plan, &report);
+    if plan.json {
+        println!("{}", summary.to_json());
+    } else if plan.out.is_none() && plan.plot.is_none() {
+        print_human(&plan, &summary);
+    }
+    if !plan.quiet && !plan.json {
+        for (path, what) in [(&plan.out, "CSV"), (&plan.plot, "plot")] {
+            if let Some(p) = path {
+                let rows = if what == "CSV" {
+                    format!(" ({} rows)", report.rows)
+                } else {
+                    String::new()
+                };
+                eprintln!("wrote {what} {}{rows}", p.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks every flag (before any file is read or created), then reads the spec.
+fn plan(a: &SimulateArgs) -> Result<Plan, CliError> {
+    let duration = positive("--duration", &a.duration, "a positive number of seconds")?;
+    let dt_out = positive("--dt-out", &a.dt_out, "a positive number of seconds")?;
+    let eps0 = finite("--eps0", &a.eps0, "a finite angle in rad")?;
+    let eps_dot0 = finite("--eps-dot0", &a.eps_dot0, "a finite rate in rad/s")?;
+    let integrator = a.integrator.build()?;
+    let pto = a.pto.validate()?;
+    let (waves, excitation) = a.excitation.build(duration)?;
+    if (a.out.is_some() || a.plot.is_some()) && duration / dt_out > MAX_ROWS {
+        return Err(CliError::flag(
+            "--dt-out",
+            "at most 1e9 output rows over --duration",
+            &format!("{} ({:.3e} rows)", a.dt_out.text, duration / dt_out),
+        ));
+    }
+    check_output_path("--out", a.out.as_deref())?;
+    check_output_path("--plot", a.plot.as_deref())?;
+    if let Some(p) = &a.plot {
+        let png = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        if !png {
+            return Err(CliError::flag(
+                "--plot",
+                "a file name ending in .png",
+                &p.display().to_string(),
+            ));
+        }
+    }
+    if let (Some(o), Some(p)) = (&a.out, &a.plot)
+        && o == p
+    {
+        return Err(CliError::flag(
+            "--plot",
+            "a path other than --out's",
+            &p.display().to_string(),
+        ));
+    }
+
+    let loaded = a.spec.load()?;
+    let pto = pto.law(&loaded.spec, duration);
+    let run = Run {
+        t0: 0.0,
+        t_end: duration,
+        y0: [eps0, eps_dot0],
+        pto,
+        integrator,
+    };
+    Ok(Plan {
+        c_f: loaded.spec.pto.friction,
+        equations: loaded.equations,
+        spec_origin: loaded.origin,
+        waves,
+        excitation,
+        run,
+        dt_out,
+        out: a.out.clone(),
+        plot: a.plot.clone(),
+        json: a.json,
+        quiet: a.quiet,
+    })
+}
+
+/// An output path must name a file in an existing directory.
+fn check_output_path(flag: &str, path: Option<&Path>) -> Result<(), CliError> {
+    let Some(path) = path else { return Ok(()) };
+    let shown = path.display().to_string();
+    if path.file_name().is_none() || path.is_dir() {
+        return Err(CliError::flag(flag, "a file path", &shown));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(CliError::flag(
+            flag,
+            "a file in an existing directory",
+            &format!("{shown} (no directory {})", parent.display()),
+        ));
+    }
+    Ok(())
+}
+
+/// What a run produced.
+struct Report {
+    stats: Stats,
+    mean_w: f64,
+    max_w: f64,
+    energy_j: f64,
+    rows: u64,
+    wall_time_s: f64,
+}
+
+/// The run itself, monomorphised over the excitation.
+fn execute<E: Excitation>(plan: &Plan, waves: &E) -> Result<Report, CliError> {
+    let started = Instant::now();
+    let run = plan.run;
+    let pto: PtoLaw = run.pto;
+    let usage_io = |flag: &str, path: &Path, e: std::io::Error| {
+        CliError::Usage(format!("{flag}: cannot write {}: {e}", path.display()))
+    };
+    let mut csv = match &plan.out {
+        Some(p) => Some(CsvWriter::create(p).map_err(|e| usage_io("--out", p, e))?),
+        None => None,
+    };
+    let plot_temp: Option<TempFile> = match &plan.plot {
+        Some(p) => Some(plot::png_temp_file(p).map_err(|e| usage_io("--plot", p, e))?),
+        None => None,
+    };
+    let mut collector = plan
+        .plot
+        .as_ref()
+        .map(|_| PlotCollector::new(run.t0, run.t_end));
+    let need_samples = csv.is_some() || collector.is_some();
+    let mut grid = GridSampler::new(run.t0, plan.dt_out, run.t_end);
+    let mut meter = PowerMeter::new(pto);
+    let mut progress = Progress::new(plan.quiet, run.t0, run.t_end);
+    let mut write_error: Option<std::io::Error> = None;
+
+    let result = simulate::run(&plan.equations, waves, &run, &mut |step| {
+        meter.observe(step);
+        progress.tick(step.t_new);
+        if !need_samples {
+            return ControlFlow::Continue(());
+        }
+        grid.observe(step, |t, y| {
+            let s = Sample::new(t, y, waves, &pto);
+            if let Some(c) = collector.as_mut() {
+                c.push(&s);
+            }
+            if let Some(w) = csv.as_mut()
+                && let Err(e) = w.write(&s)
+            {
+                write_error = Some(e);
+                return ControlFlow::Break(());
+            }
+            ControlFlow::Continue(())
+        })
+    });
+    progress.finish();
+
+    let stats = result.map_err(run_failed)?;
+    if let Some(e) = write_error {
+        let p = plan.out.as_deref().unwrap_or(Path::new("?"));
+        return Err(CliError::Run(format!(
+            "--out: writing {} failed: {e}; no output written",
+            p.display()
+        )));
+    }
+    let write_failed = |flag: &str, p: &Path, e: &dyn std::fmt::Display| {
+        CliError::Run(format!("{flag}: writing {} failed: {e}", p.display()))
+    };
+    // Close the CSV (still under its temporary name), render the plot, then rename both.
+    let csv_done = match csv {
+        Some(w) => {
+            let p = w.final_path().to_path_buf();
+            Some(w.close().map_err(|e| write_failed("--out", &p, &e))?)
+        }
+        None => None,
+    };
+    let rows = csv_done.as_ref().map_or(0, |c| c.1);
+    if let (Some(temp), Some(c)) = (&plot_temp, &collector) {
+        let labels = labels(plan, &meter);
+        plot::render(temp.temp_path(), c, &labels)
+            .map_err(|e| write_failed("--plot", temp.final_path(), &e))?;
+    }
+    if let Some((temp, _)) = csv_done {
+        let p = temp.final_path().to_path_buf();
+        temp.commit().map_err(|e| write_failed("--out", &p, &e))?;
+    }
+    if let Some(temp) = plot_temp {
+        let p = temp.final_path().to_path_buf();
+        temp.commit().map_err(|e| write_failed("--plot", &p, &e))?;
+    }
+    Ok(Report {
+        stats,
+        mean_w: meter.mean_w(),
+        max_w: meter.max_w(),
+        energy_j: meter.energy_j(),
+        rows,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// A failure during the integration: exit 1, with the time and the state.
+fn run_failed(e: IntegrateError) -> CliError {
+    match e {
+        IntegrateError::InvalidArgument(msg) => CliError::Usage(msg),
+        e => CliError::Run(format!("the run failed: {e}; no output written")),
+    }
+}
+
+fn integrator_text(i: &Integrator) -> String {
+    match i {
+        Integrator::Dop853(o) => format!("DOP853, rtol {:e}, atol {:e}", o.rtol, o.atol),
+        Integrator::Rk4 { step } => format!("RK4, step {step} s"),
+    }
+}
+
+fn excitation_text(e: &ExcitationSummary) -> String {
+    let [r, p, y] = e.amplitude_deg;
+    let amps = format!("roll {r}°, pitch {p}°, yaw {y}°");
+    match (e.period_s, &e.period_range_s) {
+        (Some(t), _) => format!("harmonic, {amps}, T = {} s", short(t)),
+        (None, Some([a, b])) => format!(
+            "chirp {} ({} sweep), periods {a}–{b} s, {amps}",
+            e.direction.as_deref().unwrap_or(""),
+            e.sweep.as_deref().unwrap_or("")
+        ),
+        _ => amps,
+    }
+}
+
+fn pto_text(pto: &PtoLaw, c_f: f64) -> String {
+    match pto {
+        PtoLaw::Constant(c) => format!("c_PTO = {c} N m s/rad, c_f = {c_f}"),
+        PtoLaw::Ramp { c0, c1, .. } => {
+            format!("c_PTO ramp {c0} → {c1} N m s/rad, c_f = {c_f}")
+        }
+    }
+}
+
+fn labels(plan: &Plan, meter: &PowerMeter) -> PlotLabels {
+    PlotLabels {
+        title: format!(
+            "gyro-sim: {} model ({}), {}",
+            plan.equations.name(),
+            simulate::flavour_name(&plan.equations),
+            integrator_text(&plan.run.integrator)
+        ),
+        subtitle: format!(
+            "{}  ·  {}  ·  mean power {} W, max {} W",
+            excitation_text(&plan.excitation),
+            pto_text(&plan.run.pto, plan.c_f),
+            short(meter.mean_w()),
+            short(meter.max_w())
+        ),
+        mean_power_w: Some(meter.mean_w()),
+    }
+}
+
+/// Four significant digits.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    if !(1e-3..1e7).contains(&a) {
+        return format!("{x:.3e}");
+    }
+    let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
+fn summary(plan: &Plan, r: &Report) -> Summary {
+    let pto = plan.run.pto;
+    Summary {
+        model: plan.equations.name(),
+        flavour: simulate::flavour_name(&plan.equations),
+        spec: plan.spec_origin.clone(),
+        integrator: plan.run.integrator.name(),
+        excitation: plan.excitation.clone(),
+        c_pto: [pto.c_pto(plan.run.t0), pto.c_pto(plan.run.t_end)],
+        duration_s: plan.run.duration(),
+        dt_out_s: plan.dt_out,
+        mean_power_w: r.mean_w,
+        max_power_w: r.max_w,
+        energy_j: r.energy_j,
+        final_state: FinalState {
+            t: r.stats.t,
+            eps: r.stats.y[0],
+            eps_dot: r.stats.y[1],
+        },
+        steps_accepted: r.stats.accepted,
+        steps_rejected: r.stats.rejected,
+        rhs_evaluations: r.stats.rhs_evals,
+        wall_time_s: r.wall_time_s,
+        rows_written: r.rows,
+        out: plan.out.as_ref().map(|p| p.display().to_string()),
+        plot: plan.plot.as_ref().map(|p| p.display().to_string()),
+    }
+}
+
+fn print_human(plan: &Plan, s: &Summary) {
+    println!(
+        "gyro-sim simulate: {} model ({}), {}",
+        s.model,
+        s.flavour,
+        integrator_text(&plan.run.integrator)
+    );
+    println!("  spec        {}", s.spec);
+    println!("  excitation  {}", excitation_text(&s.excitation));
+    println!("  PTO         {}", pto_text(&plan.run.pto, plan.c_f));
+    println!(
+        "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
+        short(s.duration_s),
+        s.steps_accepted,
+        s.steps_rejected,
+        s.rhs_evaluations,
+        short(s.wall_time_s)
+    );
+    println!(
+        "  final       t = {} s, ε = {} rad, dε/dt = {} rad/s",
+        short(s.final_state.t),
+        short(s.final_state.eps),
+        short(s.final_state.eps_dot)
+    );
+    println!(
+        "  power       mean {} W, max {} W (absorbed, c_PTO ε̇²)",
+        short(s.mean_power_w),
+        short(s.max_power_w)
+    );
+}
