@@ -15,3 +15,4 @@ pub mod output;
 pub mod plot;
 pub mod pto;
 pub mod simulate;
+pub mod studies;

@@ -1,0 +1,176 @@
+//! Responses to slow chirps (`gyro-sim chirp-map`, the paper's Figs. 8–11): along an up or
+//! down chirp of pitch, per window of forcing cycles, the largest ε̇_a, the mean ε̄, the
+//! branch counts and rotation, against the instantaneous frequency; optionally the raw
+//! series ε̇_a, ε̄ and ε̇_m against frequency for plotting.
+
+use super::{Progress, StudyError, count};
+use crate::analysis::{
+    ExtremaTracker, StroboscopicSampler, WindowAnalyzer, amplitude_mean_series,
+    boundaries_by_cycles,
+};
+use crate::equations::Equations;
+use crate::excitation::{Chirp, Direction, Excitation, Sweep};
+use crate::integrate::Options;
+use crate::pto::PtoLaw;
+use crate::simulate::{Integrator, Run, run};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Settings of a chirp study.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChirpMapOptions {
+    /// Run length, s (the paper: 30,000).
+    pub duration: f64,
+    /// Shortest and longest period, s (the paper: 3 to 15).
+    pub period_range: (f64, f64),
+    /// Which of frequency or period is linear in time.
+    pub sweep: Sweep,
+    /// Forcing cycles per analysis window (48 admits branch counts up to 16).
+    pub window_cycles: usize,
+    /// Constant PTO damping, N m s/rad (the paper's free response: 0).
+    pub c_pto: f64,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Keep the raw series for plotting.
+    pub keep_series: bool,
+}
+
+impl Default for ChirpMapOptions {
+    fn default() -> Self {
+        ChirpMapOptions {
+            duration: 30_000.0,
+            period_range: (3.0, 15.0),
+            sweep: Sweep::Frequency,
+            window_cycles: 48,
+            c_pto: 0.0,
+            rtol: 1e-9,
+            atol: 1e-9,
+            keep_series: false,
+        }
+    }
+}
+
+/// One analysis window along a chirp.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ChirpWindow {
+    pub frequency_hz: f64,
+    pub period_s: f64,
+    pub eps_dot_amplitude_max: Option<f64>,
+    pub eps_dot_mean: Option<f64>,
+    pub branches: Option<usize>,
+    pub branches_amplitude: Option<usize>,
+    pub chaotic: bool,
+    pub rotation: bool,
+}
+
+/// A raw series point against the instantaneous frequency.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SeriesPoint {
+    pub frequency_hz: f64,
+    pub value: f64,
+}
+
+/// The response to one chirp.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChirpResponse {
+    pub amplitude_deg: f64,
+    pub direction: String,
+    pub windows: Vec<ChirpWindow>,
+    /// ε̇_a against frequency (only with `keep_series`).
+    #[serde(skip)]
+    pub amplitude: Vec<SeriesPoint>,
+    /// ε̄ against frequency (only with `keep_series`).
+    #[serde(skip)]
+    pub mean: Vec<SeriesPoint>,
+    /// ε̇_m (ε̇ at the pitch maxima) against frequency (only with `keep_series`).
+    #[serde(skip)]
+    pub strobe: Vec<SeriesPoint>,
+}
+
+/// The response of `model` to a pitch chirp of `amplitude_deg`.
+pub fn chirp_response(
+    model: &Equations,
+    amplitude_deg: f64,
+    direction: Direction,
+    opts: &ChirpMapOptions,
+) -> Result<ChirpResponse, StudyError> {
+    let amplitude = [0.0, amplitude_deg.to_radians(), 0.0];
+    let chirp = Chirp::new(
+        amplitude,
+        opts.period_range,
+        opts.duration,
+        direction,
+        opts.sweep,
+    )?;
+    let pto = PtoLaw::Constant(opts.c_pto);
+    let cfg = Run::new(opts.duration, pto).with_integrator(Integrator::Dop853(
+        Options::with_tolerances(opts.rtol, opts.atol),
+    ));
+    let marks = chirp.pitch_maxima(0.0, opts.duration);
+    let bounds = boundaries_by_cycles(&marks, opts.window_cycles);
+    let c = opts.c_pto;
+    let mut windows = WindowAnalyzer::for_excitation(&chirp, bounds, |_| c);
+    let mut extrema = ExtremaTracker::new();
+    let mut strobe = StroboscopicSampler::new(if opts.keep_series { marks } else { Vec::new() });
+    run(model, &chirp, &cfg, &mut |step| {
+        if opts.keep_series {
+            let _ = extrema.observe(step);
+            let _ = strobe.observe(step);
+        }
+        windows.observe(step)
+    })?;
+    let windows = windows
+        .finish()
+        .into_iter()
+        .map(|w| ChirpWindow {
+            frequency_hz: w.frequency_hz,
+            period_s: w.forcing_period,
+            eps_dot_amplitude_max: w.eps_dot_amplitude_max,
+            eps_dot_mean: w.eps_dot_mean,
+            branches: count(w.branches),
+            branches_amplitude: count(w.branches_amplitude),
+            chaotic: w.branches.is_chaotic(),
+            rotation: w.rotation,
+        })
+        .collect();
+    let at = |t: f64, value: f64| SeriesPoint {
+        frequency_hz: chirp.frequency(t),
+        value,
+    };
+    let series = amplitude_mean_series(extrema.extremes());
+    Ok(ChirpResponse {
+        amplitude_deg,
+        direction: direction.to_string(),
+        windows,
+        amplitude: series.iter().map(|p| at(p.t, p.amplitude)).collect(),
+        mean: series.iter().map(|p| at(p.t, p.mean)).collect(),
+        strobe: strobe
+            .samples()
+            .iter()
+            .map(|s| at(s.t, s.eps_dot))
+            .collect(),
+    })
+}
+
+/// Responses for every amplitude and direction, in parallel, in input order
+/// (amplitude-major).
+pub fn chirp_map(
+    model: &Equations,
+    amplitudes_deg: &[f64],
+    directions: &[Direction],
+    opts: &ChirpMapOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<ChirpResponse>, StudyError> {
+    let cases: Vec<(f64, Direction)> = amplitudes_deg
+        .iter()
+        .flat_map(|&a| directions.iter().map(move |&d| (a, d)))
+        .collect();
+    cases
+        .par_iter()
+        .map(|&(a, d)| {
+            let r = chirp_response(model, a, d, opts);
+            progress.tick();
+            r
+        })
+        .collect()
+}

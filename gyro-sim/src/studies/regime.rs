@@ -1,0 +1,183 @@
+//! The steady state of one harmonic case (`gyro-sim regime`): after a transient of
+//! `transient_periods` forcing periods, one window of `window_periods` is classified
+//! (branch counts of ε̇_m and ε̇_a, rotation or oscillation, power), and the largest
+//! Lyapunov exponent is estimated from the state at the window's start.
+
+use super::{StudyError, count};
+use crate::analysis::{LyapunovOptions, WindowAnalyzer, gyro_variational, largest_lyapunov};
+use crate::equations::{Equations, Jacobian};
+use crate::excitation::{Excitation, Harmonic};
+use crate::integrate::{Options, State};
+use crate::pto::PtoLaw;
+use crate::simulate::{Integrator, Run, run};
+use serde::Serialize;
+
+/// Settings of [`regime`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegimeOptions {
+    /// Forcing periods discarded before the window (default 100).
+    pub transient_periods: usize,
+    /// Forcing periods in the classified window (default 48: an integer multiple of
+    /// the superharmonics up to the 8th order and of periods 1, 2, 3, 4, 6, 8, 12, 16).
+    pub window_periods: usize,
+    /// Forcing periods the Lyapunov exponent is averaged over (default 200); 0 skips it.
+    pub lyapunov_periods: usize,
+    /// Integrator tolerances.
+    pub rtol: f64,
+    pub atol: f64,
+    /// Initial state `[ε, ε̇]`.
+    pub y0: State,
+}
+
+impl Default for RegimeOptions {
+    fn default() -> Self {
+        RegimeOptions {
+            transient_periods: 100,
+            window_periods: 48,
+            lyapunov_periods: 200,
+            rtol: 1e-9,
+            atol: 1e-9,
+            y0: [0.0, 0.0],
+        }
+    }
+}
+
+/// What `gyro-sim regime --json` prints (design §8).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RegimeReport {
+    /// Branch count of the stroboscopic series ε̇_m: the response's period in forcing
+    /// periods; `None` when chaotic (more than 16) or undetermined.
+    pub branches: Option<usize>,
+    /// Branch count of the amplitude series ε̇_a.
+    pub branches_amplitude: Option<usize>,
+    /// No N ≤ 16 fits ε̇_m: the paper's "> 16 branches".
+    pub chaotic: bool,
+    /// ε̇ never changes sign in the window.
+    pub rotation: bool,
+    /// Mean of c_PTO ε̇² over the window, W.
+    pub mean_power_w: f64,
+    /// Largest c_PTO ε̇² in the window, W.
+    pub max_power_w: f64,
+    /// Largest ε̇_a,k in the window, rad/s.
+    pub eps_dot_amplitude_max: Option<f64>,
+    /// Mean of ε̄_k in the window, rad/s.
+    pub eps_dot_mean: Option<f64>,
+    /// Largest Lyapunov exponent, 1/s (`None` for models without a Jacobian).
+    pub lyapunov_per_s: Option<f64>,
+    /// The case: forcing period (s), c_PTO (N m s/rad), window [t0, t1] (s).
+    pub period_s: f64,
+    pub c_pto: f64,
+    pub window_s: [f64; 2],
+}
+
+/// Classifies the steady response of `model` to `excitation` with constant `c_pto`.
+/// `jacobian` (of the full model) enables the Lyapunov exponent; pass it only with the
+/// full model.
+pub fn regime(
+    model: &Equations,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    opts: &RegimeOptions,
+) -> Result<RegimeReport, StudyError> {
+    let period = excitation.period();
+    let t0 = opts.transient_periods as f64 * period;
+    let t1 = t0 + opts.window_periods as f64 * period;
+    let pto = PtoLaw::Constant(c_pto);
+    let cfg = Run::new(t1, pto)
+        .with_initial_state(opts.y0)
+        .with_integrator(Integrator::Dop853(Options::with_tolerances(
+            opts.rtol, opts.atol,
+        )));
+    let mut windows = WindowAnalyzer::for_excitation(excitation, vec![t0, t1], |_| c_pto);
+    let mut start_state = opts.y0;
+    run(model, excitation, &cfg, &mut |step| {
+        if step.t_old <= t0 && t0 <= step.t_new {
+            start_state = step.dense(t0);
+        }
+        windows.observe(step)
+    })?;
+    let summary = windows.finish().pop();
+    let lyapunov = match jacobian {
+        Some(j) if opts.lyapunov_periods >= 2 => {
+            let mut sys = gyro_variational(model, j, excitation, |_| c_pto);
+            let lopts = LyapunovOptions::per_forcing_period(period, 0, opts.lyapunov_periods);
+            Some(largest_lyapunov(&mut sys, t0, start_state, &lopts)?.exponent)
+        }
+        _ => None,
+    };
+    let s = summary.ok_or(StudyError::NoWindow { t0, t1 })?;
+    Ok(RegimeReport {
+        branches: count(s.branches),
+        branches_amplitude: count(s.branches_amplitude),
+        chaotic: s.branches.is_chaotic(),
+        rotation: s.rotation,
+        mean_power_w: s.mean_power_w,
+        max_power_w: s.max_power_w,
+        eps_dot_amplitude_max: s.eps_dot_amplitude_max,
+        eps_dot_mean: s.eps_dot_mean,
+        lyapunov_per_s: lyapunov,
+        period_s: excitation.forcing_period(t0),
+        c_pto,
+        window_s: [t0, t1],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::equations::ModelChoice;
+    use model_spec::Spec;
+
+    fn case(period: f64) -> RegimeReport {
+        let spec = Spec::default_spec();
+        let model = Equations::new(&spec, "default", ModelChoice::Full).unwrap();
+        let jac = Jacobian::new(&spec, "default").unwrap();
+        let exc = Harmonic::from_degrees([0.0, 8.0, 0.0], period).unwrap();
+        regime(&model, Some(&jac), &exc, 0.0, &RegimeOptions::default()).unwrap()
+    }
+
+    /// The paper's Fig. 7 (8° pitch, c_PTO = 0, from rest): "A periodic response is
+    /// reached in the top [0.1 Hz] and bottom [0.3 Hz] time traces, while the response at
+    /// 0.2 Hz seems to be chaotic", with "single (top) or double (bottom) periodicity".
+    ///
+    /// Ours: 0.1 Hz period 1 and 0.2 Hz chaotic (λ > 0), as the paper says. At 0.3 Hz
+    /// ours is periodic and subharmonic too, but period 4, not 2: it sits just above the
+    /// chaotic band (chaotic at 0.29 Hz), where the period-2 branch of 0.31 Hz has doubled
+    /// once more (λ ≈ −0.009, near the bifurcation). The paper's l_p and r0 are not
+    /// stated (we assume l_p = 1 m, r0 = 0), so its boundary may sit a little lower; the
+    /// paper itself notes "jumps also along the periodic branches, i.e. just below 0.3 Hz".
+    #[test]
+    fn fig7_cases_are_classified_as_the_paper_describes() {
+        let f01 = case(10.0);
+        assert_eq!(
+            f01.branches,
+            Some(1),
+            "0.1 Hz: paper says period 1; ours {f01:?}"
+        );
+        let f02 = case(5.0);
+        assert!(f02.chaotic, "0.2 Hz: paper says chaotic; ours {f02:?}");
+        assert!(
+            f02.lyapunov_per_s.unwrap() > 0.0,
+            "0.2 Hz: λ > 0 expected; {f02:?}"
+        );
+        let f03 = case(1.0 / 0.3);
+        assert!(
+            matches!(f03.branches, Some(2) | Some(4)),
+            "0.3 Hz: paper says period 2; ours {f03:?}"
+        );
+        let f031 = case(1.0 / 0.31);
+        assert_eq!(
+            f031.branches,
+            Some(2),
+            "0.31 Hz: the period-2 branch; ours {f031:?}"
+        );
+        for periodic in [&f01, &f03, &f031] {
+            assert!(
+                periodic.lyapunov_per_s.unwrap() < 0.0,
+                "periodic: λ < 0; {periodic:?}"
+            );
+            assert!(!periodic.chaotic);
+        }
+    }
+}

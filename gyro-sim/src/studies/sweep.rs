@@ -1,0 +1,131 @@
+//! PTO damping sweeps (`gyro-sim sweep-pto`): the steady regime at fixed values of c_PTO,
+//! and the paper's way (§4.3, Figs. 12–13), one long run with c_PTO varying slowly and
+//! linearly in time, the mean power taken as the moving average over 24 forcing periods.
+
+use super::regime::{RegimeOptions, RegimeReport, regime};
+use super::{Progress, StudyError};
+use crate::analysis::{
+    MeanPowerPoint, MovingMeanPower, WindowAnalyzer, WindowSummary, boundaries_by_cycles,
+};
+use crate::equations::{Equations, Jacobian};
+use crate::excitation::{Excitation, Harmonic};
+use crate::integrate::Options;
+use crate::pto::PtoLaw;
+use crate::simulate::{Integrator, Run, run};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The best of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SweepOptimum {
+    pub c_pto: f64,
+    pub mean_power_w: f64,
+}
+
+/// The steady regime at each damping of `c_values`, in parallel, in input order.
+pub fn sweep_fixed(
+    model: &Equations,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_values: &[f64],
+    opts: &RegimeOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<RegimeReport>, StudyError> {
+    c_values
+        .par_iter()
+        .map(|&c| {
+            let r = regime(model, jacobian, excitation, c, opts);
+            progress.tick();
+            r
+        })
+        .collect()
+}
+
+/// The point of largest mean power (the first of equals).
+pub fn optimum(points: &[RegimeReport]) -> Option<SweepOptimum> {
+    points
+        .iter()
+        .fold(None::<&RegimeReport>, |best, p| match best {
+            Some(b) if b.mean_power_w >= p.mean_power_w => Some(b),
+            _ => Some(p),
+        })
+        .map(|p| SweepOptimum {
+            c_pto: p.c_pto,
+            mean_power_w: p.mean_power_w,
+        })
+}
+
+/// One point of a ramp: the 24-period moving mean power and the c_PTO at its centre.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RampPoint {
+    pub t_s: f64,
+    pub c_pto: f64,
+    pub mean_power_w: f64,
+}
+
+/// The ramp's optimum: the largest moving-mean power and where it is.
+pub type RampOptimum = SweepOptimum;
+
+/// The outcome of a ramp run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RampSweep {
+    /// The moving mean power along the ramp.
+    pub points: Vec<RampPoint>,
+    /// Per-window classification (windows of 24 forcing periods).
+    pub windows: Vec<WindowSummary>,
+    pub optimum: Option<RampOptimum>,
+}
+
+/// One run of `ramp_periods` forcing periods with c_PTO rising linearly from `c0` to
+/// `c1` (the paper's slowly varying damping). The first moving window is the transient
+/// from rest and is not a candidate for the optimum.
+pub fn ramp_sweep(
+    model: &Equations,
+    excitation: &Harmonic,
+    c0: f64,
+    c1: f64,
+    ramp_periods: usize,
+    opts: &RegimeOptions,
+) -> Result<RampSweep, StudyError> {
+    let duration = ramp_periods as f64 * excitation.period();
+    let law = PtoLaw::Ramp { c0, c1, duration };
+    let cfg = Run::new(duration, law)
+        .with_initial_state(opts.y0)
+        .with_integrator(Integrator::Dop853(Options::with_tolerances(
+            opts.rtol, opts.atol,
+        )));
+    let marks = excitation.pitch_maxima(0.0, duration);
+    let mut meter = MovingMeanPower::new(marks.clone(), MovingMeanPower::PAPER_CYCLES);
+    let bounds = boundaries_by_cycles(&marks, MovingMeanPower::PAPER_CYCLES);
+    let mut windows = WindowAnalyzer::for_excitation(excitation, bounds, |t| law.c_pto(t));
+    run(model, excitation, &cfg, &mut |step| {
+        meter.observe(step, |t| law.c_pto(t));
+        windows.observe(step)
+    })?;
+    let points: Vec<RampPoint> = meter
+        .take()
+        .into_iter()
+        .map(|p: MeanPowerPoint| RampPoint {
+            t_s: p.t_centre(),
+            c_pto: p.c_pto,
+            mean_power_w: p.mean_w,
+        })
+        .collect();
+    let warm = MovingMeanPower::PAPER_CYCLES as f64 * excitation.period();
+    let optimum = points
+        .iter()
+        .filter(|p| p.t_s > warm)
+        .fold(None::<&RampPoint>, |best, p| match best {
+            Some(b) if b.mean_power_w >= p.mean_power_w => Some(b),
+            _ => Some(p),
+        })
+        .map(|p| SweepOptimum {
+            c_pto: p.c_pto,
+            mean_power_w: p.mean_power_w,
+        });
+    Ok(RampSweep {
+        points,
+        windows: windows.finish(),
+        optimum,
+    })
+}
