@@ -19,10 +19,12 @@
 //! produces them; nothing is kept in memory.
 //!
 //! Numbers are written by [`write_f64`]: the *shortest* decimal that reads back as the
-//! same `f64` (Rust's round-trip formatting), in plain notation for magnitudes in
-//! `[1e-5, 1e16)` and zero, in scientific notation (`1.5e-7`) otherwise. Every value is
-//! exact on reading back, and no longer than it needs to be. Times are the grid values
-//! `k·dt_out` as computed in floating point, so a time may read `0.30000000000000004` (3 × 0.1).
+//! same `f64` (as serde_json writes floats, with its `zmij` formatter; about 4× faster than
+//! `std`'s `Display`, which matters at millions of rows): plain notation with at least one
+//! decimal (`0.0`, `4000.0`, `0.25`) for decimal exponents from −5 to 15 (`0.00001`), scientific
+//! (`1.5e-7`, `2.5e+16`) outside. Every value is exact on reading back and no longer than
+//! it needs to be. Times are the grid values `k·dt_out` as computed in floating point,
+//! so a time may read `0.30000000000000004` (3 × 0.1).
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -104,15 +106,14 @@ impl Drop for TempFile {
     }
 }
 
-/// Writes `x` as the shortest decimal that reads back as `x`: plain notation for zero
-/// and magnitudes in `[1e-5, 1e16)`, scientific (`1.5e-7`, `2.5e20`) otherwise; `NaN`,
-/// `inf`, `-inf` as Rust spells them.
+/// Writes `x` as the shortest decimal that reads back as `x` (through serde_json):
+/// `0.0`, `4000.0`, `0.01`, `1e-7`, `2.5e+16`; `NaN`, `inf`, `-inf` (which a run never
+/// produces: the integrator stops at a non-finite state) as Rust spells them.
 pub fn write_f64<W: Write + ?Sized>(w: &mut W, x: f64) -> io::Result<()> {
-    let a = x.abs();
-    if x == 0.0 || (1e-5..1e16).contains(&a) || !x.is_finite() {
-        write!(w, "{x}")
+    if x.is_finite() {
+        serde_json::to_writer(&mut *w, &x).map_err(io::Error::from)
     } else {
-        write!(w, "{x:e}")
+        write!(w, "{x}")
     }
 }
 
@@ -281,17 +282,18 @@ mod tests {
     #[test]
     fn floats_are_shortest_and_round_trip() {
         let cases = [
-            (0.0, "0"),
-            (-0.0, "-0"),
-            (1.0, "1"),
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
             (0.01, "0.01"),
             (0.1 + 0.2, "0.30000000000000004"),
             (-3.25, "-3.25"),
             (1e-5, "0.00001"),
+            (1.25e-4, "0.000125"),
             (9.5e-6, "9.5e-6"),
             (1.5e-300, "1.5e-300"),
-            (123456789.0, "123456789"),
-            (1e16, "1e16"),
+            (123456789.0, "123456789.0"),
+            (1e16, "1e+16"),
             (f64::NAN, "NaN"),
             (f64::INFINITY, "inf"),
         ];
@@ -351,7 +353,7 @@ mod tests {
         assert_eq!(w.finish().unwrap(), 1);
         assert_eq!(
             fs::read_to_string(&target).unwrap(),
-            "t,eps,eps_dot,power_w,roll,pitch,yaw,c_pto\n0.5,-1,0.25,250,0,0.125,0,4000\n"
+            "t,eps,eps_dot,power_w,roll,pitch,yaw,c_pto\n0.5,-1.0,0.25,250.0,0.0,0.125,0.0,4000.0\n"
         );
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     }

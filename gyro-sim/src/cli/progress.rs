@@ -62,7 +62,7 @@ impl Progress {
             }
             let bar = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr());
             if let Ok(style) = ProgressStyle::with_template(
-                "simulating [{bar:40.cyan/blue}] {percent:>3}%  {msg}  (eta {eta})",
+                "simulating [{bar:24.cyan/blue}] {percent:>3}%  {msg}  eta {eta}",
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }
@@ -76,7 +76,7 @@ impl Progress {
                 1.0
             };
             bar.set_position((frac.clamp(0.0, 1.0) * TICKS as f64) as u64);
-            bar.set_message(format!("t = {t:.0} of {:.0} s", self.t_end));
+            bar.set_message(format!("t = {t:.0}/{:.0} s", self.t_end));
         }
     }
 

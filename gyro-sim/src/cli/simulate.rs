@@ -66,7 +66,8 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
 
-    /// Write a PNG figure: dε/dt(t), power(t) and the phase portrait.
+    /// Write a PNG figure (1800×1050): dε/dt(t), power(t) and the phase portrait; the name
+    /// must end in .png.
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
 

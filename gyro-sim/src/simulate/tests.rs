@@ -335,6 +335,44 @@ fn power_meter_matches_a_fine_grid() {
     })
     .unwrap();
     assert_eq!(n, 20_001);
+    // The same energy by 5-point Gauss–Legendre on DOP853's order-7 dense output.
+    let mut dense_energy = 0.0;
+    run(&m, &e, &cfg, &mut |step| {
+        let h = step.t_new - step.t_old;
+        for (s, w) in GL_NODES.iter().zip(GL_WEIGHTS) {
+            let t = step.t_old + s * h;
+            dense_energy += w * h * cfg.pto.power(t, step.dense(t)[1]);
+        }
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    // Both carry the integration's own error at rtol = atol = 1e-9 (~1e-8 relative).
+    let rel = (meter.energy_j() - dense_energy).abs() / dense_energy;
+    assert!(
+        rel < 2e-7,
+        "quartic {} vs dense {dense_energy}: {rel:e}",
+        meter.energy_j()
+    );
+    // At tighter tolerances they converge to the same value.
+    let tight = cfg.with_integrator(Integrator::dop853(1e-12, 1e-12));
+    let mut fine = PowerMeter::new(tight.pto);
+    let mut fine_dense = 0.0;
+    run(&m, &e, &tight, &mut |step| {
+        fine.observe(step);
+        let h = step.t_new - step.t_old;
+        for (s, w) in GL_NODES.iter().zip(GL_WEIGHTS) {
+            let t = step.t_old + s * h;
+            fine_dense += w * h * tight.pto.power(t, step.dense(t)[1]);
+        }
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    let rel = (fine.energy_j() - fine_dense).abs() / fine_dense;
+    assert!(
+        rel < 2e-9,
+        "1e-12: quartic {} vs dense {fine_dense}: {rel:e}",
+        fine.energy_j()
+    );
     let mean = sum / 20.0;
     assert!(
         (meter.mean_w() - mean).abs() < 1e-5 * mean,
