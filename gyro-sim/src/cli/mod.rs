@@ -11,8 +11,13 @@
 //! as clap prints them; `--help` and `--version` exit 0.
 
 pub mod args;
+pub mod chirp_map;
+pub mod figures;
+pub mod power_map;
 pub mod progress;
+pub mod regime;
 pub mod simulate;
+pub mod sweep_pto;
 
 use std::process::ExitCode;
 
@@ -39,6 +44,16 @@ pub enum Command {
     /// three-panel PNG (dε/dt, power, phase portrait), a one-object JSON summary on
     /// stdout. Without --out, --plot or --json it prints a short summary.
     Simulate(Box<simulate::SimulateArgs>),
+    /// The steady state of one harmonic case: branches, rotation, power, Lyapunov exponent.
+    Regime(Box<regime::RegimeArgs>),
+    /// Sweeps the PTO damping over one harmonic case (fixed values, and a slow ramp).
+    SweepPto(Box<sweep_pto::SweepPtoArgs>),
+    /// Responses to up and down chirps for a list of amplitudes.
+    ChirpMap(Box<chirp_map::ChirpMapArgs>),
+    /// The best mean power and optimal c_PTO over a grid of periods and amplitudes.
+    PowerMap(Box<power_map::PowerMapArgs>),
+    /// Regenerates the paper's figures (what `cargo xtask figures` runs).
+    Figures(Box<figures::FiguresArgs>),
 }
 
 /// Why a command failed.
@@ -69,6 +84,11 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Simulate(a) => simulate::main(&a),
+        Command::Regime(a) => regime::main(&a),
+        Command::SweepPto(a) => sweep_pto::main(&a),
+        Command::ChirpMap(a) => chirp_map::main(&a),
+        Command::PowerMap(a) => power_map::main(&a),
+        Command::Figures(a) => figures::main(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
