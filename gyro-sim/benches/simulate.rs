@@ -83,5 +83,56 @@ fn chirp(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, chirp);
+/// The free response (c_PTO = 0, the paper's Figs. 8–11 and `gyro-sim simulate`'s
+/// default), against the bar of the issue: a plain RK4 loop written for the 2-state system
+/// at dt = 0.01 s over the same 30,000 s (the same model and excitation, no observer).
+fn free_response(c: &mut Criterion) {
+    let (model, waves, _) = setup();
+    let cfg =
+        Run::new(DURATION, PtoLaw::Constant(0.0)).with_integrator(Integrator::dop853(1e-9, 1e-9));
+    let mut g = c.benchmark_group("chirp_30000s_free");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(1));
+    g.bench_function("dop853_mean_power", |b| {
+        b.iter(|| {
+            let mut meter = PowerMeter::new(cfg.pto);
+            let stats = simulate::run(&model, &waves, &cfg, &mut |step| {
+                meter.observe(step);
+                ControlFlow::Continue(())
+            })
+            .expect("the run succeeds");
+            black_box((stats.accepted, meter.mean_w()))
+        })
+    });
+    g.bench_function("rk4_plain_loop_dt_0.01", |b| {
+        use gyro_sim::excitation::Excitation;
+        use gyro_sim::model::Model;
+        b.iter(|| {
+            let f = |t: f64, y: [f64; 2]| [y[1], model.eps_ddot(y[0], y[1], &waves.motion(t), 0.0)];
+            let h = 0.01;
+            let n = (DURATION / h) as usize;
+            let mut y = [0.0f64, 0.0];
+            for k in 0..n {
+                let t = k as f64 * h;
+                let k1 = f(t, y);
+                let k2 = f(
+                    t + 0.5 * h,
+                    [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
+                );
+                let k3 = f(
+                    t + 0.5 * h,
+                    [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
+                );
+                let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+                let step = |j: usize| h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                y = [y[0] + step(0), y[1] + step(1)];
+            }
+            black_box(y)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, chirp, free_response);
 criterion_main!(benches);
