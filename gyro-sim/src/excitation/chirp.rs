@@ -337,6 +337,7 @@ impl Excitation for Chirp {
 #[cfg(test)]
 mod tests {
     use super::super::SplitMix64;
+    use super::super::testing::assert_rates_match_differences;
     use super::*;
 
     const AMP: f64 = 0.139_626_340_159_546_36; // 8°
@@ -379,22 +380,7 @@ mod tests {
                     (fd_dw - dw).abs() <= 1e-6 * dw.abs() + 1e-11 * w * w,
                     "{ch:?} t={t}: φ̈ {fd_dw} vs {dw}"
                 );
-                let (mm, m0, mp) = (ch.motion(t - h), ch.motion(t), ch.motion(t + h));
-                for i in 0..3 {
-                    let a = ch.amplitude()[i].abs();
-                    let fd_rate = (mp.angle[i] - mm.angle[i]) / (2.0 * h);
-                    let fd_accel = (mp.rate[i] - mm.rate[i]) / (2.0 * h);
-                    assert!(
-                        (fd_rate - m0.rate[i]).abs() <= 1e-7 * a * w,
-                        "{ch:?} t={t} axis {i}: rate {fd_rate} vs {}",
-                        m0.rate[i]
-                    );
-                    assert!(
-                        (fd_accel - m0.accel[i]).abs() <= 1e-7 * a * w * w,
-                        "{ch:?} t={t} axis {i}: accel {fd_accel} vs {}",
-                        m0.accel[i]
-                    );
-                }
+                assert_rates_match_differences(&ch, ch.amplitude(), t, h, w);
             }
         }
     }

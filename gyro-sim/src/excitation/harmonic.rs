@@ -113,6 +113,7 @@ impl Excitation for Harmonic {
 
 #[cfg(test)]
 mod tests {
+    use super::super::testing::assert_rates_match_differences;
     use super::*;
 
     /// Relative to the axis' own scale (A ω for rates, A ω² for accelerations), the exact
@@ -124,22 +125,7 @@ mod tests {
         let dt = 1e-5 * h.period();
         for k in 0..400 {
             let t = -20.0 + 0.37 * k as f64;
-            let (mm, m0, mp) = (h.motion(t - dt), h.motion(t), h.motion(t + dt));
-            for i in 0..3 {
-                let a = h.amplitude()[i].abs();
-                let fd_rate = (mp.angle[i] - mm.angle[i]) / (2.0 * dt);
-                let fd_accel = (mp.rate[i] - mm.rate[i]) / (2.0 * dt);
-                assert!(
-                    (fd_rate - m0.rate[i]).abs() <= 1e-7 * a * w,
-                    "rate axis {i} at t = {t}: {fd_rate} vs {}",
-                    m0.rate[i]
-                );
-                assert!(
-                    (fd_accel - m0.accel[i]).abs() <= 1e-7 * a * w * w,
-                    "accel axis {i} at t = {t}: {fd_accel} vs {}",
-                    m0.accel[i]
-                );
-            }
+            assert_rates_match_differences(&h, h.amplitude(), t, dt, w);
         }
     }
 

@@ -185,6 +185,39 @@ fn refine_pitch_maximum<E: Excitation + ?Sized>(e: &E, mut a: f64, mut b: f64) -
     t
 }
 
+/// Test support shared by the excitations' tests.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::Excitation;
+
+    /// Asserts that every axis's rate and acceleration at `t` equal central differences
+    /// (step `h`) of its angle and rate, to 1e-7 of the local scale (A ω for rates, A ω²
+    /// for accelerations, with `amplitude` A and the angular frequency `omega` ω).
+    pub fn assert_rates_match_differences<E: Excitation + ?Sized + std::fmt::Debug>(
+        exc: &E,
+        amplitude: [f64; 3],
+        t: f64,
+        h: f64,
+        omega: f64,
+    ) {
+        let (mm, m0, mp) = (exc.motion(t - h), exc.motion(t), exc.motion(t + h));
+        for (i, a) in amplitude.iter().map(|a| a.abs()).enumerate() {
+            let fd_rate = (mp.angle[i] - mm.angle[i]) / (2.0 * h);
+            let fd_accel = (mp.rate[i] - mm.rate[i]) / (2.0 * h);
+            assert!(
+                (fd_rate - m0.rate[i]).abs() <= 1e-7 * a * omega,
+                "{exc:?} t={t} axis {i}: rate {fd_rate} vs {}",
+                m0.rate[i]
+            );
+            assert!(
+                (fd_accel - m0.accel[i]).abs() <= 1e-7 * a * omega * omega,
+                "{exc:?} t={t} axis {i}: accel {fd_accel} vs {}",
+                m0.accel[i]
+            );
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
