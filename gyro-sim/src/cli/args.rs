@@ -221,6 +221,32 @@ pub enum Waves {
 /// The largest amplitude accepted, degrees.
 pub const MAX_AMPLITUDE_DEG: f64 = 90.0;
 
+/// An amplitude in degrees, checked (finite, |A| ≤ 90).
+pub fn amplitude_deg(flag: &str, n: &Num) -> Result<f64, CliError> {
+    if n.value.is_finite() && n.value.abs() <= MAX_AMPLITUDE_DEG {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(
+            flag,
+            "an amplitude in degrees with |A| ≤ 90",
+            &n.text,
+        ))
+    }
+}
+
+/// A period range `A:B`, checked (0 < A < B, finite), s.
+pub fn period_range(flag: &str, p: &Pair) -> Result<(f64, f64), CliError> {
+    if p.a.is_finite() && p.b.is_finite() && p.a > 0.0 && p.a < p.b {
+        Ok((p.a, p.b))
+    } else {
+        Err(CliError::flag(
+            flag,
+            "A:B with 0 < A < B (seconds)",
+            &p.text,
+        ))
+    }
+}
+
 impl ExcitationArgs {
     /// The amplitudes `[roll, pitch, yaw]` in degrees, checked (finite, |A| ≤ 90).
     pub fn amplitudes_deg(&self) -> Result<[f64; 3], CliError> {
@@ -233,14 +259,7 @@ impl ExcitationArgs {
         .into_iter()
         .enumerate()
         {
-            if !(n.value.is_finite() && n.value.abs() <= MAX_AMPLITUDE_DEG) {
-                return Err(CliError::flag(
-                    flag,
-                    "an amplitude in degrees with |A| ≤ 90",
-                    &n.text,
-                ));
-            }
-            out[i] = n.value;
+            out[i] = amplitude_deg(flag, n)?;
         }
         Ok(out)
     }
@@ -255,16 +274,7 @@ impl ExcitationArgs {
 
     /// The chirp's period range, checked (0 < A < B, finite), s.
     pub fn period_range(&self) -> Result<(f64, f64), CliError> {
-        let p = &self.period_range;
-        if p.a.is_finite() && p.b.is_finite() && p.a > 0.0 && p.a < p.b {
-            Ok((p.a, p.b))
-        } else {
-            Err(CliError::flag(
-                "--period-range",
-                "A:B with 0 < A < B (seconds)",
-                &p.text,
-            ))
-        }
+        period_range("--period-range", &self.period_range)
     }
 
     /// The excitation for a run of `duration` s (the chirp spans it), and its summary.
@@ -324,6 +334,15 @@ pub struct PtoArgs {
     pub c_pto_ramp: Option<Pair>,
 }
 
+/// A PTO damping, checked (finite, ≥ 0), N m s/rad.
+pub fn damping(flag: &str, n: &Num) -> Result<f64, CliError> {
+    if n.value.is_finite() && n.value >= 0.0 {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(flag, "a damping ≥ 0 (N m s/rad)", &n.text))
+    }
+}
+
 /// A checked PTO choice, before the spec is known.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PtoChoice {
@@ -339,15 +358,7 @@ impl PtoArgs {
     /// Checks the values (finite, ≥ 0).
     pub fn validate(&self) -> Result<PtoChoice, CliError> {
         if let Some(n) = &self.c_pto {
-            return if n.value.is_finite() && n.value >= 0.0 {
-                Ok(PtoChoice::Constant(n.value))
-            } else {
-                Err(CliError::flag(
-                    "--c-pto",
-                    "a damping ≥ 0 (N m s/rad)",
-                    &n.text,
-                ))
-            };
+            return damping("--c-pto", n).map(PtoChoice::Constant);
         }
         if let Some(p) = &self.c_pto_ramp {
             let ok = |x: f64| x.is_finite() && x >= 0.0;
@@ -410,6 +421,20 @@ pub struct IntegratorArgs {
     pub max_steps: u64,
 }
 
+/// DOP853's `--rtol` and `--atol`, checked (rtol > 10 machine epsilons, atol > 0).
+pub fn tolerances(rtol: &Num, atol: &Num) -> Result<(f64, f64), CliError> {
+    let min_rtol = 10.0 * f64::EPSILON;
+    if !(rtol.value.is_finite() && rtol.value > min_rtol) {
+        return Err(CliError::flag(
+            "--rtol",
+            "a positive relative tolerance > 2.3e-15 (10 machine epsilons)",
+            &rtol.text,
+        ));
+    }
+    let atol = positive("--atol", atol, "a positive absolute tolerance")?;
+    Ok((rtol.value, atol))
+}
+
 impl IntegratorArgs {
     /// The checked integrator.
     pub fn build(&self) -> Result<Integrator, CliError> {
@@ -421,20 +446,11 @@ impl IntegratorArgs {
                             .to_owned(),
                     ));
                 }
-                let min_rtol = 10.0 * f64::EPSILON;
-                let rtol = &self.rtol;
-                if !(rtol.value.is_finite() && rtol.value > min_rtol) {
-                    return Err(CliError::flag(
-                        "--rtol",
-                        "a positive relative tolerance > 2.3e-15 (10 machine epsilons)",
-                        &rtol.text,
-                    ));
-                }
-                let atol = positive("--atol", &self.atol, "a positive absolute tolerance")?;
+                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
                 if self.max_steps == 0 {
                     return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
                 }
-                let mut o = Options::with_tolerances(rtol.value, atol);
+                let mut o = Options::with_tolerances(rtol, atol);
                 o.max_steps = self.max_steps;
                 Ok(Integrator::Dop853(o))
             }

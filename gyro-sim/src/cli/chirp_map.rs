@@ -1,13 +1,248 @@
-//! `gyro-sim chirp-map` (in progress).
+//! `gyro-sim chirp-map`: responses to slow pitch chirps for a list of amplitudes (the
+//! paper's Figs. 8–11).
+//!
+//! Each amplitude and direction is one run of `--duration` s from rest, the period swept
+//! over `--period-range`; along it, per window of `--window-cycles` forcing cycles (between
+//! pitch maxima), the largest ε̇_a, the mean ε̄, the branch counts of ε̇_m and ε̇_a and
+//! rotation, against the instantaneous frequency at the window's centre. The runs are
+//! independent and run in parallel; the output is in input order (amplitude-major, up
+//! before down) whatever the number of threads.
+
+use clap::{Args, ValueEnum};
+use gyro_sim::excitation::{Direction, Sweep};
+use gyro_sim::model::Model;
+use gyro_sim::studies::{ChirpMapOptions, ChirpResponse, SeriesPoint, chirp_map};
+use serde::Serialize;
 
 use super::CliError;
-use clap::Args;
+use super::args::{Num, Pair, SpecArgs, SweepArg, damping, num, pair, period_range, positive};
+use super::study::{List, ToleranceArgs, case_bar, emit, emit_json, list, sig, study_failed};
 
-/// The arguments of `gyro-sim chirp-map`.
+/// `--direction` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DirectionArg {
+    /// Frequency upward: from period B to period A.
+    Up,
+    /// Frequency downward: from period A to period B.
+    Down,
+    /// Both, up first.
+    Both,
+}
+
+impl DirectionArg {
+    fn directions(self) -> Vec<Direction> {
+        match self {
+            DirectionArg::Up => vec![Direction::Up],
+            DirectionArg::Down => vec![Direction::Down],
+            DirectionArg::Both => vec![Direction::Up, Direction::Down],
+        }
+    }
+}
+
+/// The flags of `gyro-sim chirp-map`.
 #[derive(Debug, Args)]
-pub struct ChirpMapArgs {}
+pub struct ChirpMapArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    /// Pitch amplitudes θ_a, degrees, 0 < A ≤ 90: a comma list (`4,8,12`) or ranges
+    /// A:B:STEP (`4:16:1`), or both (`4,6:10:2`).
+    #[arg(long, value_name = "LIST", default_value = "4:16:1", value_parser = list, allow_hyphen_values = true)]
+    pub amplitudes_deg: List,
+
+    /// Which chirps: frequency upward (period B → A), downward (A → B), or both.
+    #[arg(long, value_enum, default_value_t = DirectionArg::Both)]
+    pub direction: DirectionArg,
+
+    /// The periods swept, A:B, s, with 0 < A < B.
+    #[arg(long, value_name = "A:B", default_value = "3:15", value_parser = pair, allow_hyphen_values = true)]
+    pub period_range: Pair,
+
+    /// Which quantity the chirp makes linear in time.
+    #[arg(long, value_enum, default_value_t = SweepArg::Frequency)]
+    pub sweep: SweepArg,
+
+    /// Length of each chirp, s (the paper: 30,000).
+    #[arg(long, value_name = "S", default_value = "30000", value_parser = num, allow_hyphen_values = true)]
+    pub duration: Num,
+
+    /// Forcing cycles per analysis window (48 admits branch counts up to 16).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 48,
+        allow_hyphen_values = true
+    )]
+    pub window_cycles: usize,
+
+    /// Constant PTO damping, N m s/rad, ≥ 0 (the paper's free response: 0).
+    #[arg(long, value_name = "C", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub c_pto: Num,
+
+    /// Also print, per chirp, the raw series ε̇_a, ε̄ and ε̇_m against the instantaneous
+    /// frequency (with --json; large: one point per extreme or forcing cycle).
+    #[arg(long, requires = "json")]
+    pub series: bool,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+
+    /// Print the result as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// No progress bar on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// One chirp in the JSON output.
+#[derive(Serialize)]
+struct ResponseJson<'a> {
+    #[serde(flatten)]
+    response: &'a ChirpResponse,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    series: Option<SeriesJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct SeriesJson<'a> {
+    /// ε̇_a against frequency.
+    amplitude: &'a [SeriesPoint],
+    /// ε̄ against frequency.
+    mean: &'a [SeriesPoint],
+    /// ε̇_m against frequency.
+    strobe: &'a [SeriesPoint],
+}
+
+#[derive(Serialize)]
+struct ChirpMapJson<'a> {
+    model: &'static str,
+    spec: &'a str,
+    period_range_s: [f64; 2],
+    sweep: String,
+    duration_s: f64,
+    window_cycles: usize,
+    c_pto: f64,
+    responses: Vec<ResponseJson<'a>>,
+}
 
 /// Runs the command.
-pub fn main(_args: &ChirpMapArgs) -> Result<(), CliError> {
-    Err(CliError::Usage("not implemented yet".to_owned()))
+pub fn main(args: &ChirpMapArgs) -> Result<(), CliError> {
+    let amplitudes = args.amplitudes_deg.checked(
+        "--amplitudes-deg",
+        "pitch amplitudes in degrees with 0 < A ≤ 90",
+        |a| a.is_finite() && a > 0.0 && a <= super::args::MAX_AMPLITUDE_DEG,
+    )?;
+    let range = period_range("--period-range", &args.period_range)?;
+    let duration = positive("--duration", &args.duration, "a positive number of seconds")?;
+    if args.window_cycles == 0 {
+        return Err(CliError::flag(
+            "--window-cycles",
+            "at least 1 forcing cycle",
+            "0",
+        ));
+    }
+    let c_pto = damping("--c-pto", &args.c_pto)?;
+    let (rtol, atol) = args.tolerances.values()?;
+    let sweep = match args.sweep {
+        SweepArg::Frequency => Sweep::Frequency,
+        SweepArg::Period => Sweep::Period,
+    };
+    let loaded = args.spec.load()?;
+    let opts = ChirpMapOptions {
+        duration,
+        period_range: range,
+        sweep,
+        window_cycles: args.window_cycles,
+        c_pto,
+        rtol,
+        atol,
+        keep_series: args.series,
+    };
+    let directions = args.direction.directions();
+    let cases = (amplitudes.len() * directions.len()) as u64;
+    let bar = case_bar(args.quiet, cases, "chirp-map");
+    let responses = chirp_map(&loaded.equations, &amplitudes, &directions, &opts, &bar);
+    bar.finish_and_clear();
+    let responses = responses.map_err(|e| study_failed("chirp-map", e))?;
+
+    if args.json {
+        let out = ChirpMapJson {
+            model: loaded.equations.name(),
+            spec: &loaded.origin,
+            period_range_s: [range.0, range.1],
+            sweep: sweep.to_string(),
+            duration_s: duration,
+            window_cycles: args.window_cycles,
+            c_pto,
+            responses: responses
+                .iter()
+                .map(|r| ResponseJson {
+                    response: r,
+                    series: args.series.then_some(SeriesJson {
+                        amplitude: &r.amplitude,
+                        mean: &r.mean,
+                        strobe: &r.strobe,
+                    }),
+                })
+                .collect(),
+        };
+        return emit_json("chirp-map", &out);
+    }
+
+    let mut lines = vec![format!(
+        "gyro-sim chirp-map: {} model, periods {}–{} s ({sweep} linear), {} s per chirp, \
+         windows of {} cycles, c_PTO = {c_pto} N m s/rad",
+        loaded.equations.name(),
+        range.0,
+        range.1,
+        sig(duration, 6),
+        args.window_cycles
+    )];
+    for r in &responses {
+        lines.push(format!("  {}", summary_line(r)));
+    }
+    lines.push("(--json for every window)".to_owned());
+    emit(&lines.join("\n"))
+}
+
+/// `8° up: 62 windows 0.067–0.33 Hz; chaotic 12 (0.19–0.25 Hz); rotation 0; …`.
+fn summary_line(r: &ChirpResponse) -> String {
+    let w = &r.windows;
+    let band = |sel: &dyn Fn(&gyro_sim::studies::ChirpWindow) -> bool| {
+        let f: Vec<f64> = w
+            .iter()
+            .filter(|x| sel(x))
+            .map(|x| x.frequency_hz)
+            .collect();
+        match (
+            f.iter().copied().reduce(f64::min),
+            f.iter().copied().reduce(f64::max),
+        ) {
+            (Some(lo), Some(hi)) => format!("{} ({}–{} Hz)", f.len(), sig(lo, 3), sig(hi, 3)),
+            _ => "0".to_owned(),
+        }
+    };
+    let peak = w
+        .iter()
+        .filter_map(|x| x.eps_dot_amplitude_max.map(|a| (a, x.frequency_hz)))
+        .fold(None::<(f64, f64)>, |b, p| match b {
+            Some(b) if b.0 >= p.0 => Some(b),
+            _ => Some(p),
+        });
+    let peak = match peak {
+        Some((a, f)) => format!("largest ε̇_a {} rad/s at {} Hz", sig(a, 3), sig(f, 3)),
+        None => "no extremes".to_owned(),
+    };
+    let single = band(&|x| x.branches == Some(1));
+    format!(
+        "{}° {}: {} windows; chaotic {}; period 1 {}; rotation {}; {peak}",
+        r.amplitude_deg,
+        r.direction,
+        w.len(),
+        band(&|x| x.chaotic),
+        single,
+        band(&|x| x.rotation),
+    )
 }

@@ -3,6 +3,10 @@
 //! * [`args`] — the argument groups shared by the commands (spec and model, excitation,
 //!   PTO, integrator) and their validation into library types;
 //! * [`simulate`] — `gyro-sim simulate`;
+//! * [`regime`], [`sweep_pto`], [`chirp_map`], [`power_map`] — the studies of the paper's
+//!   Section 4 (`gyro-sim regime`, `sweep-pto`, `chirp-map`, `power-map`), over the
+//!   library's `studies`; [`study`] — what they share (harmonic-case, steady-state and
+//!   tolerance flags, value lists like `4:16:1`, the progress bar over cases);
 //! * [`progress`] — the progress bar on stderr.
 //!
 //! Every error is a [`CliError`]: [`CliError::Usage`] (exit 2: a flag's value, a spec
@@ -17,6 +21,7 @@ pub mod power_map;
 pub mod progress;
 pub mod regime;
 pub mod simulate;
+pub mod study;
 pub mod sweep_pto;
 
 use std::process::ExitCode;
@@ -45,12 +50,30 @@ pub enum Command {
     /// stdout. Without --out, --plot or --json it prints a short summary.
     Simulate(Box<simulate::SimulateArgs>),
     /// The steady state of one harmonic case: branches, rotation, power, Lyapunov exponent.
+    ///
+    /// From rest, --transient-periods forcing periods are discarded, the next
+    /// --window-periods classified: the branch count of ε̇ at the pitch maxima (the
+    /// response's period), that of the amplitudes ε̇_a, rotation (ε̇ never changes sign) or
+    /// oscillation, the mean and largest absorbed power; the largest Lyapunov exponent
+    /// with --model full. --json prints one object.
     Regime(Box<regime::RegimeArgs>),
     /// Sweeps the PTO damping over one harmonic case (fixed values, and a slow ramp).
+    ///
+    /// --steps values over --c-range, each the steady regime of `regime`, in parallel;
+    /// with --ramp also one run with c_PTO rising linearly over --ramp-periods (the
+    /// paper's Figs. 12–13) and its optimum beside the fixed values'.
     SweepPto(Box<sweep_pto::SweepPtoArgs>),
     /// Responses to up and down chirps for a list of amplitudes.
+    ///
+    /// One run of --duration s per amplitude and direction, the period swept over
+    /// --period-range; per window of --window-cycles forcing cycles, the largest ε̇_a,
+    /// the mean ε̄, the branch counts and rotation against the instantaneous frequency
+    /// (the paper's Figs. 8–11).
     ChirpMap(Box<chirp_map::ChirpMapArgs>),
     /// The best mean power and optimal c_PTO over a grid of periods and amplitudes.
+    ///
+    /// One slow c_PTO ramp (0 → --c-max over --ramp-periods forcing periods) per case,
+    /// its largest 24-period moving mean power (the paper's Fig. 14); --out writes CSV.
     PowerMap(Box<power_map::PowerMapArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),

@@ -1,13 +1,243 @@
-//! `gyro-sim power-map` (in progress).
+//! `gyro-sim power-map`: the best mean power and the optimal c_PTO over a grid of
+//! periods × pitch amplitudes (the paper's Fig. 14).
+//!
+//! Every case is one run of `--ramp-periods` forcing periods from rest with c_PTO rising
+//! linearly from 0 to `--c-max`; its best mean power is the largest 24-period moving mean
+//! after the first 24 periods, and the optimal c_PTO the damping there. The cases run in
+//! parallel; the output is period-major in input order whatever the number of threads.
+//! `--out` writes the grid as CSV (`period_s,amplitude_deg,best_mean_power_w,optimal_c_pto`)
+//! through a temporary file renamed on success.
+
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+use clap::Args;
+use gyro_sim::model::Model;
+use gyro_sim::output::{TempFile, write_f64};
+use gyro_sim::studies::{PowerMapOptions, PowerPoint, power_map};
+use serde::Serialize;
 
 use super::CliError;
-use clap::Args;
+use super::args::{MAX_AMPLITUDE_DEG, Num, SpecArgs, num, positive};
+use super::study::{
+    List, ToleranceArgs, case_bar, check_output_path, emit, emit_json, list, power, sig,
+    study_failed,
+};
+use super::sweep_pto::MIN_RAMP_PERIODS;
 
-/// The arguments of `gyro-sim power-map`.
+/// The CSV header of `--out`.
+pub const CSV_HEADER: &str = "period_s,amplitude_deg,best_mean_power_w,optimal_c_pto";
+
+/// The flags of `gyro-sim power-map`.
 #[derive(Debug, Args)]
-pub struct PowerMapArgs {}
+pub struct PowerMapArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    /// Wave periods T, s, > 0: a comma list or ranges A:B:STEP [default: 3:15:0.5, 25
+    /// periods].
+    #[arg(long, value_name = "LIST", default_value = "3:15:0.5", value_parser = list, allow_hyphen_values = true)]
+    pub periods: List,
+
+    /// Pitch amplitudes θ_a, degrees, 0 < A ≤ 90: a comma list or ranges A:B:STEP.
+    #[arg(long, value_name = "LIST", default_value = "4:16:1", value_parser = list, allow_hyphen_values = true)]
+    pub amplitudes_deg: List,
+
+    /// The end of each c_PTO ramp (from 0), N m s/rad, > 0.
+    #[arg(long, value_name = "C", default_value = "20000", value_parser = num, allow_hyphen_values = true)]
+    pub c_max: Num,
+
+    /// Length of each ramp in forcing periods (≥ 48).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 2000,
+        allow_hyphen_values = true
+    )]
+    pub ramp_periods: usize,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+
+    /// Write the grid as CSV: period_s,amplitude_deg,best_mean_power_w,optimal_c_pto.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+
+    /// Print the result as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// No progress bar and no notes on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Serialize)]
+struct PowerMapJson<'a> {
+    model: &'static str,
+    spec: &'a str,
+    c_max: f64,
+    ramp_periods: usize,
+    periods_s: &'a [f64],
+    amplitudes_deg: &'a [f64],
+    points: &'a [PowerPoint],
+}
 
 /// Runs the command.
-pub fn main(_args: &PowerMapArgs) -> Result<(), CliError> {
-    Err(CliError::Usage("not implemented yet".to_owned()))
+pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
+    let periods = args
+        .periods
+        .checked("--periods", "positive periods in seconds", |t| {
+            t.is_finite() && t > 0.0
+        })?;
+    let amplitudes = args.amplitudes_deg.checked(
+        "--amplitudes-deg",
+        "pitch amplitudes in degrees with 0 < A ≤ 90",
+        |a| a.is_finite() && a > 0.0 && a <= MAX_AMPLITUDE_DEG,
+    )?;
+    let c_max = positive("--c-max", &args.c_max, "a positive damping (N m s/rad)")?;
+    if args.ramp_periods < MIN_RAMP_PERIODS {
+        return Err(CliError::flag(
+            "--ramp-periods",
+            "at least 48 forcing periods (24 of transient, then 24-period moving means)",
+            &args.ramp_periods.to_string(),
+        ));
+    }
+    let (rtol, atol) = args.tolerances.values()?;
+    if let Some(p) = &args.out {
+        check_output_path("--out", p)?;
+    }
+    let loaded = args.spec.load()?;
+    // Claim the output's temporary file before the long run, so that an unwritable
+    // directory is reported now.
+    let temp =
+        match &args.out {
+            Some(p) => Some(TempFile::new(p, "").map_err(|e| {
+                CliError::Usage(format!("--out: cannot write {}: {e}", p.display()))
+            })?),
+            None => None,
+        };
+    let opts = PowerMapOptions {
+        c_max,
+        ramp_periods: args.ramp_periods,
+        rtol,
+        atol,
+    };
+    let cases = (periods.len() * amplitudes.len()) as u64;
+    let bar = case_bar(args.quiet, cases, "power-map");
+    let points = power_map(&loaded.equations, &periods, &amplitudes, &opts, &bar);
+    bar.finish_and_clear();
+    let points = points.map_err(|e| study_failed("power-map", e))?;
+
+    if let Some(temp) = temp {
+        let p = temp.final_path().to_path_buf();
+        let failed = |e: std::io::Error| {
+            CliError::Run(format!("--out: writing {} failed: {e}", p.display()))
+        };
+        write_csv(&temp, &points).map_err(failed)?;
+        temp.commit().map_err(failed)?;
+        if !args.quiet && !args.json {
+            eprintln!("wrote CSV {} ({} rows)", p.display(), points.len());
+        }
+    }
+    if args.json {
+        let out = PowerMapJson {
+            model: loaded.equations.name(),
+            spec: &loaded.origin,
+            c_max,
+            ramp_periods: args.ramp_periods,
+            periods_s: &periods,
+            amplitudes_deg: &amplitudes,
+            points: &points,
+        };
+        emit_json("power-map", &out)
+    } else if args.out.is_none() {
+        emit(&tables(
+            &loaded.equations,
+            &periods,
+            &amplitudes,
+            &opts,
+            &points,
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// The CSV into the temporary file, flushed and synced.
+fn write_csv(temp: &TempFile, points: &[PowerPoint]) -> std::io::Result<()> {
+    let file = temp.create()?;
+    let mut w = BufWriter::new(file);
+    writeln!(w, "{CSV_HEADER}")?;
+    for p in points {
+        for (i, v) in [
+            p.period_s,
+            p.amplitude_deg,
+            p.best_mean_power_w,
+            p.optimal_c_pto,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if i > 0 {
+                w.write_all(b",")?;
+            }
+            write_f64(&mut w, v)?;
+        }
+        w.write_all(b"\n")?;
+    }
+    let file = w.into_inner().map_err(|e| e.into_error())?;
+    file.sync_all()
+}
+
+/// Two tables, periods down and amplitudes across: the best mean power (kW) and the
+/// optimal c_PTO (N m s/rad).
+fn tables(
+    model: &gyro_sim::equations::Equations,
+    periods: &[f64],
+    amplitudes: &[f64],
+    opts: &PowerMapOptions,
+    points: &[PowerPoint],
+) -> String {
+    let mut lines = vec![format!(
+        "gyro-sim power-map: {} model, c_PTO ramps 0 → {} N m s/rad over {} forcing periods",
+        model.name(),
+        opts.c_max,
+        opts.ramp_periods
+    )];
+    let header = || {
+        let mut h = format!("{:>8}", "T (s)");
+        for a in amplitudes {
+            h.push_str(&format!(" {:>8}", format!("{a}°")));
+        }
+        h
+    };
+    let mut table = |title: &str, cell: &dyn Fn(&PowerPoint) -> String| {
+        lines.push(title.to_owned());
+        lines.push(header());
+        for (i, t) in periods.iter().enumerate() {
+            let mut row = format!("{:>8}", sig(*t, 4));
+            for p in &points[i * amplitudes.len()..(i + 1) * amplitudes.len()] {
+                row.push_str(&format!(" {:>8}", cell(p)));
+            }
+            lines.push(row);
+        }
+    };
+    table("best mean power (kW)", &|p| {
+        sig(p.best_mean_power_w / 1e3, 3)
+    });
+    table("optimal c_PTO (N m s/rad)", &|p| sig(p.optimal_c_pto, 3));
+    if let Some(best) = points
+        .iter()
+        .max_by(|a, b| a.best_mean_power_w.total_cmp(&b.best_mean_power_w))
+    {
+        lines.push(format!(
+            "largest: {} at T = {} s, θ_a = {}°, c_PTO = {} N m s/rad",
+            power(best.best_mean_power_w),
+            best.period_s,
+            best.amplitude_deg,
+            sig(best.optimal_c_pto, 4)
+        ));
+    }
+    lines.join("\n")
 }

@@ -1,13 +1,204 @@
-//! `gyro-sim regime` (in progress).
+//! `gyro-sim regime`: the steady state of one harmonic case (design §8).
+//!
+//! From rest, `--transient-periods` forcing periods are integrated and discarded; the next
+//! `--window-periods` are classified: the branch counts of ε̇_m (ε̇ at the pitch maxima,
+//! the response's period in forcing periods) and of ε̇_a, rotation or oscillation, the mean
+//! and largest absorbed power. With `--model full` the largest Lyapunov exponent is
+//! averaged over `--lyapunov-periods` from the window's start, with the generated
+//! Jacobian (null for the other models).
+
+use clap::Args;
+use gyro_sim::equations::{Equations, Jacobian};
+use gyro_sim::model::Model;
+use gyro_sim::studies::{RegimeOptions, RegimeReport, regime};
+use serde::Serialize;
 
 use super::CliError;
-use clap::Args;
+use super::args::{ModelArg, Num, SpecArgs, damping, num};
+use super::study::{
+    HarmonicArgs, SteadyArgs, ToleranceArgs, emit, emit_json, power, regime_words, sig,
+    study_failed,
+};
 
-/// The arguments of `gyro-sim regime`.
+/// The flags of `gyro-sim regime`.
 #[derive(Debug, Args)]
-pub struct RegimeArgs {}
+pub struct RegimeArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub waves: HarmonicArgs,
+
+    /// PTO damping c_PTO, N m s/rad, ≥ 0 [default: the spec's pto.damping].
+    #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
+    pub c_pto: Option<Num>,
+
+    #[command(flatten)]
+    pub steady: SteadyArgs,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+
+    /// Print the result as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// No notes on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A checked harmonic case, ready to run: what `regime` and `sweep-pto` share.
+pub struct Case {
+    pub equations: Equations,
+    pub jacobian: Option<Jacobian>,
+    pub spec_origin: String,
+    pub spec_c_pto: f64,
+    pub excitation: gyro_sim::excitation::Harmonic,
+    pub amplitude_deg: [f64; 3],
+    pub options: RegimeOptions,
+}
+
+impl Case {
+    /// Checks the flags (before the spec is read), reads the spec, picks the equations
+    /// and, for the full model, the Jacobian.
+    pub fn new(
+        spec: &SpecArgs,
+        waves: &HarmonicArgs,
+        steady: &SteadyArgs,
+        tol: &ToleranceArgs,
+    ) -> Result<Case, CliError> {
+        let (excitation, amplitude_deg) = waves.build()?;
+        let options = steady.options(tol)?;
+        let loaded = spec.load()?;
+        let jacobian = match spec.model {
+            ModelArg::Full => Some(
+                Jacobian::new(&loaded.spec, &loaded.origin)
+                    .map_err(|e| CliError::Usage(e.to_string()))?,
+            ),
+            _ => None,
+        };
+        Ok(Case {
+            equations: loaded.equations,
+            jacobian,
+            spec_origin: loaded.origin,
+            spec_c_pto: loaded.spec.pto.damping,
+            excitation,
+            amplitude_deg,
+            options,
+        })
+    }
+
+    /// `roll 0°, pitch 8°, yaw 0°, T = 5 s`.
+    pub fn describe(&self) -> String {
+        let [r, p, y] = self.amplitude_deg;
+        format!(
+            "{} model, roll {r}°, pitch {p}°, yaw {y}°, T = {} s",
+            self.equations.name(),
+            sig(self.excitation.period(), 6)
+        )
+    }
+}
+
+/// `gyro-sim regime --json`: the report (design §8's fields) and the case.
+#[derive(Serialize)]
+struct RegimeJson<'a> {
+    model: &'static str,
+    spec: &'a str,
+    amplitude_deg: [f64; 3],
+    transient_periods: usize,
+    window_periods: usize,
+    lyapunov_periods: usize,
+    #[serde(flatten)]
+    report: &'a RegimeReport,
+}
 
 /// Runs the command.
-pub fn main(_args: &RegimeArgs) -> Result<(), CliError> {
-    Err(CliError::Usage("not implemented yet".to_owned()))
+pub fn main(args: &RegimeArgs) -> Result<(), CliError> {
+    let c_pto = args
+        .c_pto
+        .as_ref()
+        .map(|n| damping("--c-pto", n))
+        .transpose()?;
+    let case = Case::new(&args.spec, &args.waves, &args.steady, &args.tolerances)?;
+    let c_pto = c_pto.unwrap_or(case.spec_c_pto);
+    let report = regime(
+        &case.equations,
+        case.jacobian.as_ref(),
+        &case.excitation,
+        c_pto,
+        &case.options,
+    )
+    .map_err(|e| study_failed("regime", e))?;
+    if args.json {
+        let out = RegimeJson {
+            model: case.equations.name(),
+            spec: &case.spec_origin,
+            amplitude_deg: case.amplitude_deg,
+            transient_periods: case.options.transient_periods,
+            window_periods: case.options.window_periods,
+            lyapunov_periods: case.options.lyapunov_periods,
+            report: &report,
+        };
+        emit_json("regime", &out)
+    } else {
+        emit(&human(&case, &report))
+    }
+}
+
+/// `period 2 (2 branches of ε̇_a), oscillation, mean power 1.23 kW, λ = −0.24 /s`.
+pub fn one_line(r: &RegimeReport) -> String {
+    let lambda = match r.lyapunov_per_s {
+        Some(l) => format!("λ = {} /s", sig(l, 2)),
+        None => "λ not computed".to_owned(),
+    };
+    format!(
+        "{}, {}, mean power {}, {lambda}",
+        regime_words(r.branches, r.branches_amplitude, r.chaotic),
+        if r.rotation {
+            "rotation"
+        } else {
+            "oscillation"
+        },
+        power(r.mean_power_w)
+    )
+}
+
+fn human(case: &Case, r: &RegimeReport) -> String {
+    let mut lines = vec![one_line(r)];
+    lines.push(format!(
+        "  case      {}, c_PTO = {} N m s/rad",
+        case.describe(),
+        r.c_pto
+    ));
+    lines.push(format!(
+        "  window    {} → {} s ({} forcing periods after {} of transient from rest)",
+        sig(r.window_s[0], 6),
+        sig(r.window_s[1], 6),
+        case.options.window_periods,
+        case.options.transient_periods
+    ));
+    let opt = |x: Option<f64>| x.map_or("–".to_owned(), |v| format!("{} rad/s", sig(v, 4)));
+    lines.push(format!(
+        "  ε̇         largest amplitude ε̇_a {}, mean ε̄ {}",
+        opt(r.eps_dot_amplitude_max),
+        opt(r.eps_dot_mean)
+    ));
+    lines.push(format!(
+        "  power     mean {}, max {} (absorbed, c_PTO ε̇²)",
+        power(r.mean_power_w),
+        power(r.max_power_w)
+    ));
+    match r.lyapunov_per_s {
+        Some(l) => lines.push(format!(
+            "  Lyapunov  λ = {} /s over {} forcing periods",
+            sig(l, 4),
+            case.options.lyapunov_periods
+        )),
+        None if case.jacobian.is_none() => {
+            lines.push("  Lyapunov  not computed (the Jacobian is the full model's)".to_owned())
+        }
+        None => lines.push("  Lyapunov  skipped (--lyapunov-periods 0)".to_owned()),
+    }
+    lines.join("\n")
 }

@@ -1,13 +1,332 @@
-//! `gyro-sim sweep-pto` (in progress).
+//! `gyro-sim sweep-pto`: the PTO damping swept over one harmonic case (design §8).
+//!
+//! `--steps` values of c_PTO evenly spaced over `--c-range A:B` (A and B included), each
+//! the steady regime of `gyro-sim regime`, in parallel; the optimum is the point of
+//! largest mean power (the first of equals). With `--ramp`, also the paper's way (§4.3,
+//! Figs. 12–13): one run of `--ramp-periods` forcing periods with c_PTO rising linearly
+//! from A to B, the mean power the moving average over 24 forcing periods, its optimum
+//! the largest moving mean after the first 24 periods (the transient from rest). The
+//! fixed values and the ramp run side by side; the results do not depend on the number
+//! of threads.
+
+use clap::Args;
+use gyro_sim::analysis::WindowSummary;
+use gyro_sim::model::Model;
+use gyro_sim::studies::{
+    RampPoint, RampSweep, RegimeReport, SweepOptimum, optimum, ramp_sweep, sweep_fixed,
+};
+use serde::Serialize;
 
 use super::CliError;
-use clap::Args;
+use super::args::{Pair, SpecArgs, pair};
+use super::regime::{Case, one_line};
+use super::study::{
+    HarmonicArgs, SteadyArgs, ToleranceArgs, case_bar, emit, emit_json, power, sig, study_failed,
+};
 
-/// The arguments of `gyro-sim sweep-pto`.
+/// The fewest forcing periods a ramp may last: 24 of transient, then moving means of 24.
+pub const MIN_RAMP_PERIODS: usize = 48;
+
+/// The most ramp points `--json` prints (evenly decimated beyond; the optimum is taken
+/// over all of them).
+pub const MAX_RAMP_POINTS: usize = 500;
+
+/// The flags of `gyro-sim sweep-pto`.
 #[derive(Debug, Args)]
-pub struct SweepPtoArgs {}
+pub struct SweepPtoArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub waves: HarmonicArgs,
+
+    /// The dampings swept, A:B, N m s/rad, with 0 ≤ A < B.
+    #[arg(long, value_name = "A:B", default_value = "0:20000", value_parser = pair, allow_hyphen_values = true)]
+    pub c_range: Pair,
+
+    /// Number of fixed values of c_PTO, A and B included (≥ 2).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 21,
+        allow_hyphen_values = true
+    )]
+    pub steps: usize,
+
+    /// Also one run with c_PTO rising linearly from A to B (the paper's slowly varying
+    /// damping), reporting its optimum beside the fixed values'.
+    #[arg(long)]
+    pub ramp: bool,
+
+    /// Length of the ramp in forcing periods (≥ 48).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 2000,
+        allow_hyphen_values = true,
+        requires = "ramp"
+    )]
+    pub ramp_periods: usize,
+
+    #[command(flatten)]
+    pub steady: SteadyArgs,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+
+    /// Print the result as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// No progress bar on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `A:B` with 0 ≤ A < B, checked.
+pub fn c_range(flag: &str, p: &Pair) -> Result<(f64, f64), CliError> {
+    if p.a.is_finite() && p.b.is_finite() && p.a >= 0.0 && p.a < p.b {
+        Ok((p.a, p.b))
+    } else {
+        Err(CliError::flag(
+            flag,
+            "A:B with 0 ≤ A < B (N m s/rad)",
+            &p.text,
+        ))
+    }
+}
+
+/// `n` values evenly spaced over `[a, b]`, both included.
+pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            if i + 1 == n {
+                b
+            } else {
+                a + (b - a) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect()
+}
+
+/// One 24-period window along the ramp, classified.
+#[derive(Serialize)]
+struct RampWindow {
+    t_start_s: f64,
+    t_end_s: f64,
+    c_pto: f64,
+    branches: Option<usize>,
+    branches_amplitude: Option<usize>,
+    chaotic: bool,
+    rotation: bool,
+    mean_power_w: f64,
+    max_power_w: f64,
+    eps_dot_amplitude_max: Option<f64>,
+    eps_dot_mean: Option<f64>,
+}
+
+impl From<&WindowSummary> for RampWindow {
+    fn from(w: &WindowSummary) -> Self {
+        RampWindow {
+            t_start_s: w.t_start,
+            t_end_s: w.t_end,
+            c_pto: w.c_pto,
+            branches: w.branches.branches(),
+            branches_amplitude: w.branches_amplitude.branches(),
+            chaotic: w.branches.is_chaotic(),
+            rotation: w.rotation,
+            mean_power_w: w.mean_power_w,
+            max_power_w: w.max_power_w,
+            eps_dot_amplitude_max: w.eps_dot_amplitude_max,
+            eps_dot_mean: w.eps_dot_mean,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct RampJson<'a> {
+    ramp_periods: usize,
+    duration_s: f64,
+    optimum: Option<SweepOptimum>,
+    points_total: usize,
+    points: Vec<&'a RampPoint>,
+    windows: Vec<RampWindow>,
+}
+
+#[derive(Serialize)]
+struct SweepJson<'a> {
+    model: &'static str,
+    spec: &'a str,
+    amplitude_deg: [f64; 3],
+    period_s: f64,
+    c_range: [f64; 2],
+    steps: usize,
+    transient_periods: usize,
+    window_periods: usize,
+    lyapunov_periods: usize,
+    points: &'a [RegimeReport],
+    optimum: Option<SweepOptimum>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ramp: Option<RampJson<'a>>,
+}
+
+/// Every `len / MAX_RAMP_POINTS`-th point (rounded up), the last one included.
+fn decimate(points: &[RampPoint]) -> Vec<&RampPoint> {
+    let stride = points.len().div_ceil(MAX_RAMP_POINTS).max(1);
+    let mut out: Vec<&RampPoint> = points.iter().step_by(stride).collect();
+    if let Some(last) = points.last()
+        && !(points.len() - 1).is_multiple_of(stride)
+    {
+        out.push(last);
+    }
+    out
+}
 
 /// Runs the command.
-pub fn main(_args: &SweepPtoArgs) -> Result<(), CliError> {
-    Err(CliError::Usage("not implemented yet".to_owned()))
+pub fn main(args: &SweepPtoArgs) -> Result<(), CliError> {
+    let (c0, c1) = c_range("--c-range", &args.c_range)?;
+    if args.steps < 2 {
+        return Err(CliError::flag(
+            "--steps",
+            "at least 2 values (A and B)",
+            &args.steps.to_string(),
+        ));
+    }
+    if args.ramp && args.ramp_periods < MIN_RAMP_PERIODS {
+        return Err(CliError::flag(
+            "--ramp-periods",
+            "at least 48 forcing periods (24 of transient, then 24-period moving means)",
+            &args.ramp_periods.to_string(),
+        ));
+    }
+    let case = Case::new(&args.spec, &args.waves, &args.steady, &args.tolerances)?;
+    let values = linspace(c0, c1, args.steps);
+
+    let cases = args.steps as u64 + u64::from(args.ramp);
+    let bar = case_bar(args.quiet, cases, "sweep-pto");
+    let (fixed, ramp) = rayon::join(
+        || {
+            sweep_fixed(
+                &case.equations,
+                case.jacobian.as_ref(),
+                &case.excitation,
+                &values,
+                &case.options,
+                &bar,
+            )
+        },
+        || {
+            args.ramp.then(|| {
+                let r = ramp_sweep(
+                    &case.equations,
+                    &case.excitation,
+                    c0,
+                    c1,
+                    args.ramp_periods,
+                    &case.options,
+                );
+                bar.inc(1);
+                r
+            })
+        },
+    );
+    bar.finish_and_clear();
+    let points = fixed.map_err(|e| study_failed("sweep-pto", e))?;
+    let ramp: Option<RampSweep> = ramp
+        .transpose()
+        .map_err(|e| study_failed("sweep-pto --ramp", e))?;
+    let best = optimum(&points);
+
+    if args.json {
+        let out = SweepJson {
+            model: case.equations.name(),
+            spec: &case.spec_origin,
+            amplitude_deg: case.amplitude_deg,
+            period_s: case.excitation.period(),
+            c_range: [c0, c1],
+            steps: args.steps,
+            transient_periods: case.options.transient_periods,
+            window_periods: case.options.window_periods,
+            lyapunov_periods: case.options.lyapunov_periods,
+            points: &points,
+            optimum: best,
+            ramp: ramp.as_ref().map(|r| RampJson {
+                ramp_periods: args.ramp_periods,
+                duration_s: args.ramp_periods as f64 * case.excitation.period(),
+                optimum: r.optimum,
+                points_total: r.points.len(),
+                points: decimate(&r.points),
+                windows: r.windows.iter().map(RampWindow::from).collect(),
+            }),
+        };
+        return emit_json("sweep-pto", &out);
+    }
+
+    let mut lines = vec![format!(
+        "gyro-sim sweep-pto: {}; c_PTO {c0} → {c1} N m s/rad in {} steps",
+        case.describe(),
+        args.steps
+    )];
+    for p in &points {
+        lines.push(format!("  c_PTO = {:>8}  {}", sig(p.c_pto, 6), one_line(p)));
+    }
+    let opt_text = |o: &Option<SweepOptimum>| match o {
+        Some(o) => format!(
+            "c_PTO = {} N m s/rad, mean power {}",
+            sig(o.c_pto, 4),
+            power(o.mean_power_w)
+        ),
+        None => "none".to_owned(),
+    };
+    lines.push(format!("optimum, fixed values:  {}", opt_text(&best)));
+    if let Some(r) = &ramp {
+        lines.push(format!(
+            "optimum, slow ramp:     {} ({} forcing periods, 24-period moving mean)",
+            opt_text(&r.optimum),
+            args.ramp_periods
+        ));
+        if let (Some(f), Some(q)) = (best, r.optimum) {
+            let rel = if f.mean_power_w > 0.0 {
+                format!(
+                    " ({:+.1} %)",
+                    100.0 * (q.mean_power_w - f.mean_power_w) / f.mean_power_w
+                )
+            } else {
+                String::new()
+            };
+            lines.push(format!(
+                "ramp vs fixed:          Δc_PTO = {} N m s/rad, Δ mean power = {}{rel}",
+                sig(q.c_pto - f.c_pto, 4),
+                power(q.mean_power_w - f.mean_power_w)
+            ));
+        }
+    }
+    emit(&lines.join("\n"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linspace_includes_both_ends() {
+        assert_eq!(linspace(0.0, 20000.0, 3), [0.0, 10000.0, 20000.0]);
+        let v = linspace(0.0, 1.0, 11);
+        assert_eq!((v[0], v[10]), (0.0, 1.0));
+    }
+
+    #[test]
+    fn decimation_keeps_the_last_point() {
+        let pts: Vec<RampPoint> = (0..1234)
+            .map(|i| RampPoint {
+                t_s: i as f64,
+                c_pto: 0.0,
+                mean_power_w: 0.0,
+            })
+            .collect();
+        let d = decimate(&pts);
+        assert!(d.len() <= MAX_RAMP_POINTS + 1);
+        assert_eq!(d.last().unwrap().t_s, 1233.0);
+        assert_eq!(decimate(&pts[..10]).len(), 10);
+    }
 }

@@ -1,0 +1,374 @@
+//! What the study commands (`regime`, `sweep-pto`, `chirp-map`, `power-map`) share:
+//! the harmonic-case and steady-state flag groups, the tolerance group, the value-list
+//! parser (`4:16:1`, `3,5,8`), the progress bar over cases, number formatting and the
+//! early check of an output path.
+
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+use std::time::Duration;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::CliError;
+use super::args::{Num, amplitude_deg, num, positive, tolerances};
+use gyro_sim::excitation::Harmonic;
+use gyro_sim::studies::{RegimeOptions, StudyError};
+
+/// One harmonic case: the amplitudes and the period (the flags of `simulate`).
+#[derive(Debug, Args)]
+pub struct HarmonicArgs {
+    /// Roll amplitude δ_a, degrees (roll = δ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub roll_deg: Num,
+
+    /// Pitch amplitude θ_a, degrees (pitch = θ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "8", value_parser = num, allow_hyphen_values = true)]
+    pub pitch_deg: Num,
+
+    /// Yaw amplitude ψ_a, degrees (yaw = ψ_a cos(2πt/T)); |A| ≤ 90.
+    #[arg(long, value_name = "A", default_value = "0", value_parser = num, allow_hyphen_values = true)]
+    pub yaw_deg: Num,
+
+    /// Wave period T, s [default: 2π, i.e. ω_r = 1 rad/s].
+    #[arg(long, value_name = "T", value_parser = num, allow_hyphen_values = true)]
+    pub period: Option<Num>,
+}
+
+impl HarmonicArgs {
+    /// The amplitudes `[roll, pitch, yaw]` (degrees) and the period (s), checked.
+    pub fn values(&self) -> Result<([f64; 3], f64), CliError> {
+        let amp = [
+            amplitude_deg("--roll-deg", &self.roll_deg)?,
+            amplitude_deg("--pitch-deg", &self.pitch_deg)?,
+            amplitude_deg("--yaw-deg", &self.yaw_deg)?,
+        ];
+        let period = match &self.period {
+            None => std::f64::consts::TAU,
+            Some(n) => positive("--period", n, "a positive number of seconds")?,
+        };
+        Ok((amp, period))
+    }
+
+    /// The checked excitation.
+    pub fn build(&self) -> Result<(Harmonic, [f64; 3]), CliError> {
+        let (amp, period) = self.values()?;
+        let h = Harmonic::from_degrees(amp, period).map_err(|e| CliError::Usage(e.to_string()))?;
+        Ok((h, amp))
+    }
+}
+
+/// DOP853's tolerances (the studies always integrate with DOP853).
+#[derive(Debug, Args)]
+pub struct ToleranceArgs {
+    /// Relative tolerance of DOP853 (> 2.3e-15, i.e. 10 machine epsilons).
+    #[arg(long, value_name = "TOL", default_value = "1e-9", value_parser = num, allow_hyphen_values = true)]
+    pub rtol: Num,
+
+    /// Absolute tolerance of DOP853 (> 0).
+    #[arg(long, value_name = "TOL", default_value = "1e-9", value_parser = num, allow_hyphen_values = true)]
+    pub atol: Num,
+}
+
+impl ToleranceArgs {
+    /// `(rtol, atol)`, checked.
+    pub fn values(&self) -> Result<(f64, f64), CliError> {
+        tolerances(&self.rtol, &self.atol)
+    }
+}
+
+/// The transient, the classified window and the Lyapunov averaging of a steady state.
+#[derive(Debug, Args)]
+pub struct SteadyArgs {
+    /// Forcing periods integrated from rest and discarded before the window.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 100,
+        allow_hyphen_values = true
+    )]
+    pub transient_periods: usize,
+
+    /// Forcing periods in the classified window (48 admits branch counts up to 16, each
+    /// confirmed at 2N and 3N).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 48,
+        allow_hyphen_values = true
+    )]
+    pub window_periods: usize,
+
+    /// Forcing periods the largest Lyapunov exponent is averaged over, from the window's
+    /// start (full model only); 0 skips it.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 200,
+        allow_hyphen_values = true
+    )]
+    pub lyapunov_periods: usize,
+}
+
+impl SteadyArgs {
+    /// The regime options, with the tolerances.
+    pub fn options(&self, tol: &ToleranceArgs) -> Result<RegimeOptions, CliError> {
+        let (rtol, atol) = tol.values()?;
+        if self.window_periods == 0 {
+            return Err(CliError::flag(
+                "--window-periods",
+                "at least 1 forcing period",
+                "0",
+            ));
+        }
+        if self.lyapunov_periods == 1 {
+            return Err(CliError::flag(
+                "--lyapunov-periods",
+                "0 (skip) or at least 2 forcing periods",
+                "1",
+            ));
+        }
+        Ok(RegimeOptions {
+            transient_periods: self.transient_periods,
+            window_periods: self.window_periods,
+            lyapunov_periods: self.lyapunov_periods,
+            rtol,
+            atol,
+            ..RegimeOptions::default()
+        })
+    }
+}
+
+/// The most values a list may expand to.
+pub const MAX_LIST: usize = 10_000;
+
+/// A list of numbers as typed (`4:16:1`, `3,5,8`, `4,6:10:2`): the values, in order, and
+/// the text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct List {
+    /// The expanded values.
+    pub values: Vec<f64>,
+    /// The text as typed.
+    pub text: String,
+}
+
+/// Clap value parser of [`List`]: comma-separated items, each a number or an inclusive
+/// range `A:B:STEP` (STEP > 0, A ≤ B; the values `A + k·STEP` up to B, with B itself when
+/// it lies on the grid within 1e-9 steps).
+pub fn list(s: &str) -> Result<List, String> {
+    let expected = "a comma-separated list of numbers or ranges A:B:STEP";
+    let mut values = Vec::new();
+    for item in s.split(',') {
+        let item = item.trim();
+        let parts: Vec<&str> = item.split(':').collect();
+        let parse = |x: &str| {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("expected {expected}; `{item}` is not"))
+        };
+        match parts.as_slice() {
+            [x] => values.push(parse(x)?),
+            [a, b, step] => {
+                let (a, b, step) = (parse(a)?, parse(b)?, parse(step)?);
+                if !(a.is_finite() && b.is_finite() && step.is_finite() && step > 0.0 && a <= b) {
+                    return Err(format!(
+                        "expected a range A:B:STEP with A ≤ B and STEP > 0, found `{item}`"
+                    ));
+                }
+                let steps = ((b - a) / step + 1e-9).floor();
+                if steps + 1.0 > MAX_LIST as f64 {
+                    return Err(format!(
+                        "expected at most {MAX_LIST} values, `{item}` has more"
+                    ));
+                }
+                let n = steps as usize;
+                for k in 0..=n {
+                    let x = a + k as f64 * step;
+                    // Snap the last value onto B when B is on the grid.
+                    values.push(if k == n && (x - b).abs() <= 1e-9 * step {
+                        b
+                    } else {
+                        x
+                    });
+                }
+            }
+            _ => return Err(format!("expected {expected}, found `{item}`")),
+        }
+        if values.len() > MAX_LIST {
+            return Err(format!("expected at most {MAX_LIST} values"));
+        }
+    }
+    Ok(List {
+        values,
+        text: s.to_owned(),
+    })
+}
+
+impl List {
+    /// The values, each checked by `ok`; the error names `flag`, `what` and the first
+    /// offending value.
+    pub fn checked(
+        &self,
+        flag: &str,
+        what: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<Vec<f64>, CliError> {
+        if let Some(bad) = self.values.iter().find(|&&x| !ok(x)) {
+            return Err(CliError::flag(
+                flag,
+                what,
+                &format!("{} (in {})", bad, self.text),
+            ));
+        }
+        Ok(self.values.clone())
+    }
+}
+
+/// A progress bar over `len` cases on stderr, when stderr is a terminal and not `quiet`;
+/// otherwise a hidden one (ticking it costs nothing).
+pub fn case_bar(quiet: bool, len: u64, what: &str) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    let template =
+        format!("{what} [{{bar:24.cyan/blue}}] {{pos}}/{{len}} cases  {{elapsed}}  eta {{eta}}");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.enable_steady_tick(Duration::from_millis(250));
+    bar
+}
+
+/// A study's failure: exit 1 (exit 2 for an excitation out of range, which the flag
+/// checks should have caught).
+pub fn study_failed(command: &str, e: StudyError) -> CliError {
+    match e {
+        StudyError::Excitation(e) => CliError::Usage(e.to_string()),
+        e => CliError::Run(format!("{command}: {e}")),
+    }
+}
+
+/// Writes `text` and a newline to stdout; a closed pipe (`| head`) is not an error.
+pub fn emit(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Run(format!("writing to stdout failed: {e}"))),
+    }
+}
+
+/// `value` as one line of JSON on stdout.
+pub fn emit_json<T: serde::Serialize>(command: &str, value: &T) -> Result<(), CliError> {
+    let text = serde_json::to_string(value)
+        .map_err(|e| CliError::Run(format!("{command}: JSON output failed: {e}")))?;
+    emit(&text)
+}
+
+/// An output path must name a file in an existing directory (checked before the run).
+pub fn check_output_path(flag: &str, path: &Path) -> Result<(), CliError> {
+    let shown = path.display().to_string();
+    if path.file_name().is_none() || path.is_dir() {
+        return Err(CliError::flag(flag, "a file path", &shown));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(CliError::flag(
+            flag,
+            "a file in an existing directory",
+            &format!("{shown} (no directory {})", parent.display()),
+        ));
+    }
+    Ok(())
+}
+
+/// `x` with `digits` significant digits, trailing zeros trimmed; a real minus sign.
+pub fn sig(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    let s = if !(1e-4..1e9).contains(&a) {
+        format!("{x:.*e}", digits.saturating_sub(1))
+    } else {
+        let raw = digits as i32 - 1 - a.log10().floor() as i32;
+        let decimals = raw.max(0) as usize;
+        let x = if raw < 0 {
+            let unit = 10f64.powi(-raw);
+            (x / unit).round() * unit
+        } else {
+            x
+        };
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    };
+    s.replace('-', "−")
+}
+
+/// A power with its unit: `812 W`, `1.23 kW`, `4.56 MW`.
+pub fn power(w: f64) -> String {
+    let a = w.abs();
+    if a >= 1e6 {
+        format!("{} MW", sig(w / 1e6, 3))
+    } else if a >= 1e3 {
+        format!("{} kW", sig(w / 1e3, 3))
+    } else {
+        format!("{} W", sig(w, 3))
+    }
+}
+
+/// The regime in words: `period 2 (2 branches of ε̇_a)`, `chaotic (> 16 branches)`.
+pub fn regime_words(branches: Option<usize>, amplitude: Option<usize>, chaotic: bool) -> String {
+    let plural = |n: usize| if n == 1 { "branch" } else { "branches" };
+    let amp = match amplitude {
+        Some(n) => format!("{n} {} of ε̇_a", plural(n)),
+        None => "ε̇_a: > 16 branches or undetermined".to_owned(),
+    };
+    match (branches, chaotic) {
+        (Some(n), _) => format!("period {n} ({amp})"),
+        (None, true) => "chaotic (> 16 branches)".to_owned(),
+        (None, false) => "period undetermined (window too short)".to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists() {
+        assert_eq!(list("4:16:1").unwrap().values.len(), 13);
+        let v = list("3:15:0.5").unwrap().values;
+        assert_eq!((v.len(), v[0], v[24]), (25, 3.0, 15.0));
+        assert_eq!(list("3, 5,8").unwrap().values, [3.0, 5.0, 8.0]);
+        assert_eq!(
+            list("1,4:8:2,10").unwrap().values,
+            [1.0, 4.0, 6.0, 8.0, 10.0]
+        );
+        let v = list("0:1:0.1").unwrap().values;
+        assert_eq!((v.len(), v[10]), (11, 1.0));
+        assert_eq!(list("0:1:0.3").unwrap().values.len(), 4);
+        for bad in [
+            "", "a", "1:2", "2:1:1", "1:2:0", "1:2:-1", "1:2:3:4", "0:1e9:1",
+        ] {
+            assert!(list(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn formatting() {
+        assert_eq!(sig(-0.2412, 2), "−0.24");
+        assert_eq!(sig(1234.5, 3), "1230");
+        assert_eq!(power(1234.5), "1.23 kW");
+        assert_eq!(power(812.0), "812 W");
+        assert_eq!(power(0.0), "0 W");
+    }
+}
