@@ -104,9 +104,9 @@ pub fn main(args: &SimulateArgs) -> Result<(), CliError> {
     };
     let summary = summary(&plan, &report);
     if plan.json {
-        println!("{}", summary.to_json());
+        super::study::emit(&summary.to_json())?;
     } else if plan.out.is_none() && plan.plot.is_none() {
-        print_human(&plan, &summary);
+        super::study::emit(&human(&plan, &summary))?;
     }
     if !plan.quiet && !plan.json {
         for (path, what) in [(&plan.out, "CSV"), (&plan.plot, "plot")] {
@@ -411,33 +411,36 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
     }
 }
 
-fn print_human(plan: &Plan, s: &Summary) {
-    println!(
-        "gyro-sim simulate: {} model ({}), {}",
-        s.model,
-        s.flavour,
-        integrator_text(&plan.run.integrator)
-    );
-    println!("  spec        {}", s.spec);
-    println!("  excitation  {}", excitation_text(&s.excitation));
-    println!("  PTO         {}", pto_text(&plan.run.pto, plan.c_f));
-    println!(
-        "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
-        short(s.duration_s),
-        s.steps_accepted,
-        s.steps_rejected,
-        s.rhs_evaluations,
-        short(s.wall_time_s)
-    );
-    println!(
-        "  final       t = {} s, ε = {} rad, dε/dt = {} rad/s",
-        short(s.final_state.t),
-        short(s.final_state.eps),
-        short(s.final_state.eps_dot)
-    );
-    println!(
-        "  power       mean {} W, max {} W (absorbed, c_PTO ε̇²)",
-        short(s.mean_power_w),
-        short(s.max_power_w)
-    );
+fn human(plan: &Plan, s: &Summary) -> String {
+    [
+        format!(
+            "gyro-sim simulate: {} model ({}), {}",
+            s.model,
+            s.flavour,
+            integrator_text(&plan.run.integrator)
+        ),
+        format!("  spec        {}", s.spec),
+        format!("  excitation  {}", excitation_text(&s.excitation)),
+        format!("  PTO         {}", pto_text(&plan.run.pto, plan.c_f)),
+        format!(
+            "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
+            short(s.duration_s),
+            s.steps_accepted,
+            s.steps_rejected,
+            s.rhs_evaluations,
+            short(s.wall_time_s)
+        ),
+        format!(
+            "  final       t = {} s, ε = {} rad, dε/dt = {} rad/s",
+            short(s.final_state.t),
+            short(s.final_state.eps),
+            short(s.final_state.eps_dot)
+        ),
+        format!(
+            "  power       mean {} W, max {} W (absorbed, c_PTO ε̇²)",
+            short(s.mean_power_w),
+            short(s.max_power_w)
+        ),
+    ]
+    .join("\n")
 }
