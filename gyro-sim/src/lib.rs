@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod equations;
 pub mod excitation;
+pub mod figures;
 #[rustfmt::skip]
 pub mod generated;
 pub mod handwritten;

@@ -31,7 +31,7 @@ use crate::simulate::Sample;
 /// The bundled font (DejaVu Sans, Bitstream Vera license, see `assets/`).
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 /// The family name the font is registered under.
-const FAMILY: &str = "sans-serif";
+pub const FAMILY: &str = "sans-serif";
 
 /// Time buckets of the min/max decimation of the time series.
 pub const TIME_BUCKETS: usize = 8192;
@@ -266,7 +266,8 @@ pub struct PlotLabels {
     pub mean_power_w: Option<f64>,
 }
 
-fn ensure_font() -> Result<(), PlotError> {
+/// Registers the bundled font with plotters under [`FAMILY`] (once per process).
+pub fn ensure_font() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
     if ok { Ok(()) } else { Err(PlotError::Font) }
@@ -481,7 +482,7 @@ where
 }
 
 /// Viridis, sampled at nine points and interpolated linearly; `x` in [0, 1].
-fn viridis(x: f64) -> RGBColor {
+pub fn viridis(x: f64) -> RGBColor {
     const C: [(u8, u8, u8); 9] = [
         (68, 1, 84),
         (71, 44, 122),
@@ -582,7 +583,7 @@ where
 }
 
 /// A number for a label: up to four significant digits, no exponent for ordinary values.
-fn pretty(x: f64) -> String {
+pub fn pretty(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }

@@ -1,5 +1,10 @@
 //! `cargo xtask gen [--spec PATH] [--check]`: derive the equations of motion of a spec and
 //! write them to `gyro-sim/src/generated/`, or check that the checked-in files are fresh.
+//!
+//! `cargo xtask figures [--quick] [--out-dir DIR]`: every figure of the paper into DIR
+//! (default `figures/`), by running `gyro-sim figures` in a release build, then checking
+//! that every expected file is there and every PNG is a valid image; `cargo xtask
+//! check-figures DIR` does the check alone.
 
 use codegen::emit::{SpecSource, generate};
 use model_spec::{DEFAULT_SPEC_PATH, Spec};
@@ -8,7 +13,22 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 const GENERATED_DIR: &str = "gyro-sim/src/generated";
-const USAGE: &str = "usage: cargo xtask gen [--spec PATH] [--check]";
+const USAGE: &str = "usage: cargo xtask gen [--spec PATH] [--check]\n       cargo xtask figures [--quick] [--out-dir DIR]\n       cargo xtask check-figures DIR";
+/// The files `gyro-sim figures` writes.
+const FIGURE_FILES: [&str; 12] = [
+    "fig04.png",
+    "fig05.png",
+    "fig06.png",
+    "fig07.png",
+    "fig08.png",
+    "fig09.png",
+    "fig10.png",
+    "fig11.png",
+    "fig12.png",
+    "fig13.png",
+    "fig14.png",
+    "README.md",
+];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -17,6 +37,23 @@ fn main() -> ExitCode {
             Ok(code) => code,
             Err(e) => {
                 eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+        Some("figures") => figures_command(&args[1..]),
+        Some("check-figures") => match &args[1..] {
+            [dir] => match check_figures(Path::new(dir)) {
+                Ok(n) => {
+                    println!("{n} figure files in {dir} are present and valid");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            },
+            _ => {
+                eprintln!("{USAGE}");
                 ExitCode::from(2)
             }
         },
@@ -162,6 +199,124 @@ fn display_path(root: &Path, path: &Path) -> String {
             .collect::<Vec<_>>()
             .join("/"),
         Err(_) => p.display().to_string(),
+    }
+}
+
+/// `cargo xtask figures [--quick] [--out-dir DIR]`.
+fn figures_command(args: &[String]) -> ExitCode {
+    let mut quick = false;
+    let mut out_dir: Option<PathBuf> = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => quick = true,
+            "--out-dir" => match it.next() {
+                Some(d) => out_dir = Some(PathBuf::from(d)),
+                None => {
+                    eprintln!("error: --out-dir needs a directory (expected --out-dir DIR)");
+                    return ExitCode::from(2);
+                }
+            },
+            other => {
+                eprintln!("error: unknown argument `{other}`; {USAGE}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let root = workspace_root();
+    let out_dir = match out_dir {
+        None => root.join("figures"),
+        Some(d) if d.is_absolute() => d,
+        Some(d) => match std::env::current_dir() {
+            Ok(cwd) => cwd.join(d),
+            Err(e) => {
+                eprintln!("error: the current directory: {e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = std::process::Command::new(cargo);
+    cmd.current_dir(&root)
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "gyro-sim",
+            "--",
+            "figures",
+            "--out-dir",
+        ])
+        .arg(&out_dir);
+    if quick {
+        cmd.arg("--quick");
+    }
+    let start = Instant::now();
+    let status = match cmd.status() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot run cargo: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if !status.success() {
+        eprintln!("error: gyro-sim figures failed ({status})");
+        return ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255) as u8));
+    }
+    match check_figures(&out_dir) {
+        Ok(n) => {
+            println!(
+                "{n} figure files checked in {} ({:.1} s including the build)",
+                display_path(&root, &out_dir),
+                start.elapsed().as_secs_f64()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Checks that every file of [`FIGURE_FILES`] is in `dir`, each PNG starts with the PNG
+/// signature and an IHDR chunk of non-zero size, and README.md names every PNG. Returns
+/// the number of files checked.
+fn check_figures(dir: &Path) -> Result<usize, String> {
+    const SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+    let mut problems = Vec::new();
+    for name in FIGURE_FILES {
+        let path = dir.join(name);
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) => {
+                problems.push(format!("{}: {e}", path.display()));
+                continue;
+            }
+        };
+        if name.ends_with(".png") {
+            let ok = bytes.len() > 33
+                && &bytes[..8] == SIGNATURE
+                && &bytes[12..16] == b"IHDR"
+                && u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]) > 0
+                && u32::from_be_bytes([bytes[20], bytes[21], bytes[22], bytes[23]]) > 0;
+            if !ok {
+                problems.push(format!("{}: not a valid PNG image", path.display()));
+            }
+        } else {
+            let text = String::from_utf8_lossy(&bytes);
+            for png in FIGURE_FILES.iter().filter(|f| f.ends_with(".png")) {
+                if !text.contains(png) {
+                    problems.push(format!("{}: does not mention {png}", path.display()));
+                }
+            }
+        }
+    }
+    if problems.is_empty() {
+        Ok(FIGURE_FILES.len())
+    } else {
+        Err(problems.join("\n"))
     }
 }
 

@@ -1,13 +1,88 @@
-//! `gyro-sim figures` (in progress).
+//! `gyro-sim figures`: every figure of the paper's results, and a README comparing each
+//! with what the paper says of it, into one directory (what `cargo xtask figures` runs).
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use gyro_sim::figures::{self, FigureError};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::CliError;
-use clap::Args;
 
-/// The arguments of `gyro-sim figures`.
+/// The flags of `gyro-sim figures`.
 #[derive(Debug, Args)]
-pub struct FiguresArgs {}
+pub struct FiguresArgs {
+    /// The directory the PNGs (fig04.png … fig14.png) and README.md go to; created if
+    /// missing.
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: PathBuf,
+
+    /// Coarse settings (3,000 s chirps, fewer amplitudes and periods, shorter ramps): the
+    /// same figures in seconds, for CI. Without it, the paper's run lengths.
+    #[arg(long)]
+    pub quick: bool,
+
+    /// No progress bar and no listing on stdout.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Runs the command.
-pub fn main(_args: &FiguresArgs) -> Result<(), CliError> {
-    Err(CliError::Usage("not implemented yet".to_owned()))
+pub fn main(args: &FiguresArgs) -> Result<(), CliError> {
+    if args.out_dir.as_os_str().is_empty() {
+        return Err(CliError::flag("--out-dir", "a directory", "an empty path"));
+    }
+    if args.out_dir.exists() && !args.out_dir.is_dir() {
+        return Err(CliError::flag(
+            "--out-dir",
+            "a directory",
+            &format!("the file {}", args.out_dir.display()),
+        ));
+    }
+    let bar = if !args.quiet && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(
+            "figures [{bar:24.cyan/blue}] {pos}/{len} cases  {elapsed}  {msg}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let result = figures::make_all(&args.out_dir, args.quick, &bar);
+    bar.finish_and_clear();
+    let reports = result.map_err(|e| match e {
+        FigureError::Io { .. } => CliError::Usage(format!("--out-dir: {e}")),
+        other => CliError::Run(other.to_string()),
+    })?;
+    if !args.quiet {
+        for r in &reports {
+            println!(
+                "{:<10} Fig. {:<3} {:>6.1} s  {}",
+                r.file,
+                r.number,
+                r.seconds,
+                verdict(r.verdict)
+            );
+        }
+        println!(
+            "wrote {} figures and README.md to {} in {:.1} s",
+            reports.len(),
+            args.out_dir.display(),
+            start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+fn verdict(v: figures::Verdict) -> &'static str {
+    match v {
+        figures::Verdict::Agrees => "agrees with the paper",
+        figures::Verdict::Partly => "partly agrees with the paper",
+        figures::Verdict::Differs => "differs from the paper",
+    }
 }
