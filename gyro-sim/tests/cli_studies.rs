@@ -6,38 +6,11 @@
 //! transients and windows, three-step sweeps, 100-period ramps, 600 s chirps.
 
 use std::fs;
-use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn gyro() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gyro-sim"))
-}
-
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn run_env(args: &[&str], threads: Option<&str>) -> Out {
-    let mut cmd = gyro();
-    cmd.args(args);
-    if let Some(n) = threads {
-        cmd.env("RAYON_NUM_THREADS", n);
-    }
-    let o = cmd.output().expect("the binary runs");
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
-fn run(args: &[&str]) -> Out {
-    run_env(args, None)
-}
+mod common;
+use common::*;
 
 /// Runs with `--json`, expects success, one line of JSON on stdout and nothing on stderr
 /// (no progress bar when stderr is not a terminal).
@@ -49,23 +22,6 @@ fn json(args: &[&str]) -> Value {
     assert!(o.stderr.is_empty(), "{args:?}: stderr {}", o.stderr);
     assert_eq!(o.stdout.trim().lines().count(), 1, "{args:?}: one line");
     serde_json::from_str(o.stdout.trim()).expect("JSON on stdout")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
-fn workspace_file(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
 }
 
 /// Small steady-state settings for `regime` and `sweep-pto`.

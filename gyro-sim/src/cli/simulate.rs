@@ -139,8 +139,11 @@ fn plan(a: &SimulateArgs) -> Result<Plan, CliError> {
             &format!("{} ({:.3e} rows)", a.dt_out.text, duration / dt_out),
         ));
     }
-    check_output_path("--out", a.out.as_deref())?;
-    check_output_path("--plot", a.plot.as_deref())?;
+    for (flag, path) in [("--out", &a.out), ("--plot", &a.plot)] {
+        if let Some(p) = path {
+            super::study::check_output_path(flag, p)?;
+        }
+    }
     if let Some(p) = &a.plot {
         let png = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
         if !png {
@@ -183,27 +186,6 @@ fn plan(a: &SimulateArgs) -> Result<Plan, CliError> {
         json: a.json,
         quiet: a.quiet,
     })
-}
-
-/// An output path must name a file in an existing directory.
-fn check_output_path(flag: &str, path: Option<&Path>) -> Result<(), CliError> {
-    let Some(path) = path else { return Ok(()) };
-    let shown = path.display().to_string();
-    if path.file_name().is_none() || path.is_dir() {
-        return Err(CliError::flag(flag, "a file path", &shown));
-    }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if !parent.is_dir() {
-        return Err(CliError::flag(
-            flag,
-            "a file in an existing directory",
-            &format!("{shown} (no directory {})", parent.display()),
-        ));
-    }
-    Ok(())
 }
 
 /// What a run produced.
