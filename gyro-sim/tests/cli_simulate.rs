@@ -8,7 +8,6 @@ use serde_json::Value;
 mod common;
 use common::*;
 
-
 #[test]
 fn csv_header_row_count_and_exact_times() {
     let dir = tempfile::tempdir().unwrap();
