@@ -235,21 +235,7 @@ impl Dop853 {
 
 fn check_arguments(o: &Options, t0: f64, y0: State, t_end: f64) -> Result<(), IntegrateError> {
     let bad = |s: String| Err(IntegrateError::InvalidArgument(s));
-    if !t0.is_finite() || !t_end.is_finite() {
-        return bad(format!("t0 = {t0} and t_end = {t_end} must be finite"));
-    }
-    if t_end < t0 {
-        return bad(format!(
-            "t_end = {t_end} < t0 = {t0}: only forward integration is supported"
-        ));
-    }
-    if !finite(&y0) {
-        return Err(IntegrateError::NonFinite {
-            t: t0,
-            y: y0,
-            h: 0.0,
-        });
-    }
+    super::check_span(t0, y0, t_end)?;
     // As in Hairer's code: atol > 0 (a component that stays exactly 0 would otherwise
     // have a zero error scale) and rtol > 10·machine epsilon.
     let tol_ok = |x: f64, min: f64| x.is_finite() && x > min;

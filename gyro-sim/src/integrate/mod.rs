@@ -66,6 +66,29 @@ pub use std::ops::ControlFlow;
 /// The state `[ε, ε̇]` (rad, rad/s), or its time derivative.
 pub type State = [f64; 2];
 
+/// The time span and initial state both integrators accept: finite times, forward
+/// only, a finite initial state.
+fn check_span(t0: f64, y0: State, t_end: f64) -> Result<(), IntegrateError> {
+    if !t0.is_finite() || !t_end.is_finite() {
+        return Err(IntegrateError::InvalidArgument(format!(
+            "t0 = {t0} and t_end = {t_end} must be finite"
+        )));
+    }
+    if t_end < t0 {
+        return Err(IntegrateError::InvalidArgument(format!(
+            "t_end = {t_end} < t0 = {t0}: only forward integration is supported"
+        )));
+    }
+    if !(y0[0].is_finite() && y0[1].is_finite()) {
+        return Err(IntegrateError::NonFinite {
+            t: t0,
+            y: y0,
+            h: 0.0,
+        });
+    }
+    Ok(())
+}
+
 /// A first-order system `y' = rhs(t, y)` in the 2-state form.
 ///
 /// Implemented for every closure `FnMut(f64, &[f64; 2]) -> [f64; 2]`; implement it on a

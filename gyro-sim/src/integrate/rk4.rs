@@ -49,23 +49,12 @@ impl Rk4 {
                 "RK4 step size h = {h_nom} must be positive and finite"
             )));
         }
-        if !t0.is_finite() || !t_end.is_finite() || t_end < t0 {
-            return Err(IntegrateError::InvalidArgument(format!(
-                "need finite t0 ≤ t_end, got t0 = {t0}, t_end = {t_end}"
-            )));
-        }
+        super::check_span(t0, y0, t_end)?;
         let mut stats = Stats {
             t: t0,
             y: y0,
             ..Stats::default()
         };
-        if !(y0[0].is_finite() && y0[1].is_finite()) {
-            return Err(IntegrateError::NonFinite {
-                t: t0,
-                y: y0,
-                h: 0.0,
-            });
-        }
         if t_end == t0 {
             return Ok(stats);
         }
