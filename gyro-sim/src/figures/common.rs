@@ -155,13 +155,9 @@ pub(crate) fn num(x: f64) -> String {
     plot::pretty(x)
 }
 
-/// "period N" / "chaotic (> 16)" / "undetermined".
-pub(crate) fn branches_text(b: Option<usize>, chaotic: bool) -> String {
-    match (b, chaotic) {
-        (Some(n), _) => format!("{n}"),
-        (None, true) => "> 16".to_owned(),
-        (None, false) => "> 16 / undetermined".to_owned(),
-    }
+/// A branch count for a table: "N" or "> 16".
+pub(crate) fn branches_text(b: Option<usize>) -> String {
+    b.map_or_else(|| "> 16".to_owned(), |n| n.to_string())
 }
 
 /// A steady regime in words: "period 2, oscillation, λ = −0.03/s".
@@ -184,7 +180,11 @@ pub(crate) fn regime_text(r: &RegimeReport) -> String {
     let lam = r
         .lyapunov_per_s
         .map_or(String::new(), |l| format!(", λ = {l:+.3}/s"));
-    format!("{kind} ({amp} of ε̇_a), {motion}{lam}")
+    if r.branches.is_some() {
+        format!("{kind} ({amp} of ε̇_a), {motion}{lam}")
+    } else {
+        format!("{kind}, {motion}{lam}")
+    }
 }
 
 /// |λ| below this (1/s) is taken as "near zero" in the comparison with branch counts.
@@ -192,45 +192,35 @@ pub(crate) const LYAPUNOV_NOISE: f64 = 0.02;
 
 /// The comparison of branch counts and Lyapunov exponents over some steady states.
 pub(crate) struct LyapunovComparison<'a> {
-    pub summary: String,
+    pub total: usize,
+    /// No period ≤ 16 in ε̇_m.
+    pub chaotic: usize,
+    /// λ > 0.
+    pub positive: usize,
+    pub agree: usize,
     pub disagreements: Vec<&'a RegimeReport>,
 }
 
-/// Chaotic by branches ⇔ λ > 0: how often it holds.
+/// No period ≤ 16 ⇔ λ > 0: how often it holds (states without λ are left out).
 pub(crate) fn compare_lyapunov<'a>(rows: &[&'a RegimeReport]) -> LyapunovComparison<'a> {
     let with: Vec<&RegimeReport> = rows
         .iter()
         .copied()
         .filter(|r| r.lyapunov_per_s.is_some())
         .collect();
-    let mut disagreements = Vec::new();
-    let mut near_zero = 0;
-    for r in &with {
-        let lam = r.lyapunov_per_s.unwrap_or(f64::NAN);
-        let chaotic_b = r.branches.is_none();
-        if chaotic_b != (lam > 0.0) {
-            disagreements.push(*r);
-            if lam.abs() < LYAPUNOV_NOISE {
-                near_zero += 1;
-            }
-        }
-    }
-    let total = with.len();
-    let agree = total - disagreements.len();
-    let chaotic = with.iter().filter(|r| r.branches.is_none()).count();
-    let positive = with
+    let disagreements: Vec<&RegimeReport> = with
         .iter()
-        .filter(|r| r.lyapunov_per_s.is_some_and(|l| l > 0.0))
-        .count();
-    let summary = format!(
-        "Of {total} steady states, {chaotic} have no period ≤ 16 in ε̇_m and {positive} have \
-         λ > 0; the two classifications agree on {agree} ({:.0} %). Of the {} \
-         disagreements, {near_zero} have |λ| < {LYAPUNOV_NOISE}/s.",
-        100.0 * agree as f64 / total.max(1) as f64,
-        disagreements.len()
-    );
+        .copied()
+        .filter(|r| r.branches.is_none() != r.lyapunov_per_s.is_some_and(|l| l > 0.0))
+        .collect();
     LyapunovComparison {
-        summary,
+        total: with.len(),
+        chaotic: with.iter().filter(|r| r.branches.is_none()).count(),
+        positive: with
+            .iter()
+            .filter(|r| r.lyapunov_per_s.is_some_and(|l| l > 0.0))
+            .count(),
+        agree: with.len() - disagreements.len(),
         disagreements,
     }
 }
@@ -471,20 +461,51 @@ pub(crate) fn font_grey(size: u32) -> TextStyle<'static> {
     (FAMILY, size).into_font().color(&GREY)
 }
 
-/// Draws the figure's title and subtitle on a band of 84 px; returns the rest.
+/// Draws the figure's title and subtitle (on two lines if it is long) on a band at the
+/// top; returns the rest.
 pub(crate) fn header<'a>(root: &Area<'a>, title: &str, subtitle: &str) -> DrawResult<Area<'a>> {
-    let (head, body) = root.split_vertically(84);
-    let room = head.dim_in_pixel().0.saturating_sub(48);
-    let fit = |max: u32, s: &str| -> DrawResult<u32> {
-        let mut size = max;
-        while size > 12 && head.estimate_text_size(s, &font(size))?.0 > room {
-            size -= 1;
+    let room = root.dim_in_pixel().0.saturating_sub(48);
+    let width =
+        |s: &str, size: u32| -> DrawResult<u32> { Ok(root.estimate_text_size(s, &font(size))?.0) };
+    let mut ts = 30;
+    while ts > 16 && width(title, ts)? > room {
+        ts -= 1;
+    }
+    // One line at 19–17 px, else two lines at 17 px (split at the space nearest the middle
+    // that fits).
+    let mut lines = vec![subtitle.to_owned()];
+    let mut ss = 19;
+    while ss > 17 && width(subtitle, ss)? > room {
+        ss -= 1;
+    }
+    if width(subtitle, ss)? > room {
+        let spaces: Vec<usize> = subtitle.match_indices(' ').map(|(i, _)| i).collect();
+        let mid = subtitle.len() / 2;
+        let best = spaces.iter().copied().min_by_key(|&i| i.abs_diff(mid));
+        if let Some(i) = best {
+            lines = vec![subtitle[..i].to_owned(), subtitle[i + 1..].to_owned()];
         }
-        Ok(size)
-    };
-    let (ts, ss) = (fit(30, title)?, fit(19, subtitle)?);
+        while ss > 12
+            && lines
+                .iter()
+                .map(|l| width(l, ss))
+                .collect::<DrawResult<Vec<_>>>()?
+                .iter()
+                .any(|w| *w > room)
+        {
+            ss -= 1;
+        }
+    }
+    let height = 60 + 26 * lines.len() as u32;
+    let (head, body) = root.split_vertically(height);
     head.draw(&Text::new(title.to_owned(), (24, 12), font(ts)))?;
-    head.draw(&Text::new(subtitle.to_owned(), (24, 54), font_grey(ss)))?;
+    for (k, l) in lines.iter().enumerate() {
+        head.draw(&Text::new(
+            l.clone(),
+            (24, 54 + 24 * k as i32),
+            font_grey(ss),
+        ))?;
+    }
     Ok(body)
 }
 
@@ -681,6 +702,35 @@ pub(crate) fn colour_bar_v(
     Ok(())
 }
 
+/// Round tick values in `[lo, hi]` (steps of 1, 2 or 5 × 10^k, about `n` of them) as
+/// `(fraction of the way from lo to hi, label)`.
+pub(crate) fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<(f64, String)> {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return vec![(0.0, num(lo))];
+    }
+    let raw = span / n.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let want = n.max(1) as f64;
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .min_by(|a, b| {
+            ((span / a) - want)
+                .abs()
+                .total_cmp(&((span / b) - want).abs())
+        })
+        .unwrap_or(mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            ((v - lo) / span, num(v))
+        })
+        .collect()
+}
+
 /// Viridis, `x` in [0, 1] (dark purple → yellow).
 pub(crate) fn viridis(x: f64) -> RGBColor {
     plot::viridis(x)
@@ -770,6 +820,16 @@ mod tests {
         assert_eq!(iv[0], (0.5, 2.5, 'a'));
         assert_eq!(iv[1], (2.5, 3.5, 'b'));
         assert_eq!(iv[2], (3.5, 4.5, 'a'));
+    }
+
+    #[test]
+    fn nice_ticks_are_round() {
+        let t = nice_ticks(1650.0, 13030.0, 5);
+        let labels: Vec<&str> = t.iter().map(|x| x.1.as_str()).collect();
+        assert_eq!(labels, ["2000", "4000", "6000", "8000", "10000", "12000"]);
+        assert!(t.iter().all(|x| (0.0..=1.0).contains(&x.0)));
+        let labels: Vec<String> = nice_ticks(0.0, 76.24, 5).into_iter().map(|x| x.1).collect();
+        assert_eq!(labels, ["0", "20", "40", "60"]);
     }
 
     #[test]

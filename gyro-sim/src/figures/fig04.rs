@@ -39,10 +39,11 @@ pub(super) struct Pick {
     pub report: RegimeReport,
 }
 
-/// Fig. 4's choice: the smallest chaotic c_PTO > 0 (else 0), the rotation with the
-/// largest mean power, and the most stable (most negative λ) periodic oscillation with
-/// at least a quarter of that power.
-fn pick_fig4(sweep: &[RegimeReport]) -> Vec<Pick> {
+/// Fig. 4's choice: the smallest chaotic c_PTO > 0 (else 0), the periodic rotation that
+/// settles into rotation soonest from rest (`lock(c)`: the last time ε̇ changes sign in
+/// the 140 s run; ties to the larger mean power), and the most stable (most negative λ)
+/// periodic oscillation with at least a quarter of that rotation's power.
+fn pick_fig4(sweep: &[RegimeReport], lock: &dyn Fn(f64) -> f64) -> Vec<Pick> {
     let mut out = Vec::new();
     let chaotic = sweep
         .iter()
@@ -57,7 +58,12 @@ fn pick_fig4(sweep: &[RegimeReport]) -> Vec<Pick> {
     let rotation = sweep
         .iter()
         .filter(|r| r.rotation && r.branches.is_some())
-        .max_by(|a, b| a.mean_power_w.total_cmp(&b.mean_power_w));
+        .map(|r| (lock(r.c_pto), r))
+        .min_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(b.1.mean_power_w.total_cmp(&a.1.mean_power_w))
+        })
+        .map(|x| x.1);
     let p_ref = rotation.map_or(0.0, |r| r.mean_power_w);
     if let Some(r) = rotation {
         out.push(Pick {
@@ -148,12 +154,23 @@ pub(super) fn validation_figure(
         &Ticks(progress),
     )
     .map_err(study(n))?;
+    let opts = TraceOptions::new(DURATION, DT);
+    let lock = |c: f64| -> f64 {
+        let Ok(tr) = common::trace(&data.full, &exc, PtoLaw::Constant(c), &opts) else {
+            return f64::INFINITY;
+        };
+        tr.eps_dot
+            .windows(2)
+            .zip(&tr.t)
+            .filter(|(w, _)| w[0] * w[1] <= 0.0)
+            .map(|(_, t)| *t)
+            .fold(0.0, f64::max)
+    };
     let picks = if roll_deg == 0.0 {
-        pick_fig4(&sweep)
+        pick_fig4(&sweep, &lock)
     } else {
         pick_fig5(&sweep)
     };
-    let opts = TraceOptions::new(DURATION, DT);
     let mut runs = Vec::new();
     for p in &picks {
         let law = PtoLaw::Constant(p.report.c_pto);
@@ -293,7 +310,7 @@ pub(super) fn validation_figure(
 
     // The report.
     let mut ours = Vec::new();
-    let mut max_diff_all = 0.0f64;
+    let mut max_diff_periodic = 0.0f64;
     for ((full, hw), p) in runs.iter().zip(&picks) {
         let diff: Vec<f64> = full
             .eps_dot
@@ -302,7 +319,9 @@ pub(super) fn validation_figure(
             .map(|(a, b)| (a - b).abs())
             .collect();
         let max_diff = diff.iter().fold(0.0f64, |m, d| m.max(*d));
-        max_diff_all = max_diff_all.max(max_diff);
+        if p.report.branches.is_some() {
+            max_diff_periodic = max_diff_periodic.max(max_diff);
+        }
         let first_big = diff.iter().position(|d| *d > 1e-6).map(|k| full.t[k]);
         let agreement = match first_big {
             None => format!(
@@ -317,8 +336,23 @@ pub(super) fn validation_figure(
                 common::num(max_diff)
             ),
         };
+        let settles = if p.report.rotation {
+            let t = full
+                .eps_dot
+                .windows(2)
+                .zip(&full.t)
+                .filter(|(w, _)| w[0] * w[1] <= 0.0)
+                .map(|(_, t)| *t)
+                .fold(0.0, f64::max);
+            format!(
+                " (in rotation from t = {} s of the 140 s run)",
+                common::num(t)
+            )
+        } else {
+            String::new()
+        };
         ours.push(format!(
-            "c_PTO = {} N m s/rad ({}): steady state {}, mean power {} W; {agreement}.",
+            "c_PTO = {} N m s/rad ({}): steady state {}{settles}, mean power {} W; {agreement}.",
             common::num(p.report.c_pto),
             p.label,
             common::regime_text(&p.report),
@@ -382,10 +416,11 @@ pub(super) fn validation_figure(
     ours.insert(
         0,
         format!(
-            "Regimes found and shown: {}. Largest |ε̇_full − ε̇_hand-written| over the three \
-             runs: {:.1e} rad/s.",
+            "Ours compares the generated full model with the independent hand-written one \
+             (the paper: its analytical model with Simscape). Regimes found and shown: {}. \
+             Largest |ε̇_full − ε̇_hand-written| in the periodic runs: {:.1e} rad/s.",
             labels.join(", "),
-            max_diff_all
+            max_diff_periodic
         ),
     );
     Ok(FigureReport {
@@ -396,5 +431,12 @@ pub(super) fn validation_figure(
         ours,
         verdict,
         seconds: 0.0,
+        steady_states: vec![(
+            format!(
+                "T = 2π s, {excitation}, c_PTO = 0 … {}",
+                common::num(s.c_max)
+            ),
+            sweep,
+        )],
     })
 }

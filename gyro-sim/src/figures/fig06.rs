@@ -198,5 +198,6 @@ pub(super) fn make(
         ours,
         verdict: Verdict::from_checks(&[small_close, diverges_1, offset_8]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

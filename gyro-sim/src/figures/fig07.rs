@@ -71,14 +71,23 @@ pub(super) fn make(
              dε/dt at each pitch maximum (once per period). Regime: steady state after 100 periods.",
         )?;
         let rows = body.split_evenly((3, 1));
-        for (area, (f, r, settle, tr, _)) in rows.iter().zip(&per) {
+        for (area, (f, r, settle, tr, split)) in rows.iter().zip(&per) {
             let period = 1.0 / f;
             let settle_txt = match settle {
                 Some(k) => format!(", settled after {k} periods"),
                 None => String::new(),
             };
+            let looks = match (split, r.branches) {
+                (Some(x), Some(n)) if *x < 0.05 => format!(
+                    " (≈ period {}: points {} periods apart within {:.1} %)",
+                    n / 2,
+                    n / 2,
+                    100.0 * x
+                ),
+                _ => String::new(),
+            };
             let cap = format!(
-                "{} Hz (T = {} s): {}{settle_txt}",
+                "{} Hz (T = {} s): {}{looks}{settle_txt}",
                 common::num(*f),
                 common::num(period),
                 short_regime(r)
@@ -182,6 +191,10 @@ pub(super) fn make(
         ours,
         verdict: Verdict::from_checks(&checks),
         seconds: 0.0,
+        steady_states: vec![(
+            "8° pitch, c_PTO = 0, at 0.1, 0.2, 0.3 and 0.31 Hz".to_owned(),
+            per.iter().map(|p| p.1.clone()).collect(),
+        )],
     })
 }
 

@@ -240,5 +240,6 @@ pub(super) fn make(
             phase_ok,
         ]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

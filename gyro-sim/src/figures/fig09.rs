@@ -205,5 +205,6 @@ pub(super) fn make(
             differing == 0.0 || below_03 / differing >= 0.5,
         ]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

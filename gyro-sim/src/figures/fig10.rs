@@ -156,5 +156,6 @@ pub(super) fn make(
             small_top_single,
         ]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

@@ -193,6 +193,7 @@ pub(super) fn make(
         ours,
         verdict: Verdict::from_checks(&checks),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }
 

@@ -302,5 +302,6 @@ pub(super) fn make(
             late < early,
         ]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

@@ -381,6 +381,7 @@ pub(super) fn make(
         ours,
         verdict: Verdict::from_checks(&[chaotic_at_0, rot_mid, chaos_again, beyond, opt_in_rot]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }
 

@@ -123,12 +123,7 @@ pub(super) fn make(
                 }
             }
             let h = bar.dim_in_pixel().1 as i32;
-            let ticks: Vec<(f64, String)> = (0..=4)
-                .map(|k| {
-                    let x = k as f64 / 4.0;
-                    (x, common::num(lo + x * span))
-                })
-                .collect();
+            let ticks = common::nice_ticks(*lo, *hi, 5);
             common::colour_bar_v(&bar, &common::viridis, &ticks, unit, (70, h - 70))?;
         }
         Ok(())
@@ -202,5 +197,6 @@ pub(super) fn make(
             pct(c_per, n_per) >= 60.0,
         ]),
         seconds: 0.0,
+        steady_states: Vec::new(),
     })
 }

@@ -140,6 +140,9 @@ pub struct FigureReport {
     pub verdict: Verdict,
     /// Wall time spent on this figure alone (its own runs and drawing), s.
     pub seconds: f64,
+    /// The steady states the figure classified, by case (for the comparison of branch
+    /// counts with Lyapunov exponents).
+    pub steady_states: Vec<(String, Vec<RegimeReport>)>,
 }
 
 /// Something that shows progress: told the amount of work once, then ticked per case.
@@ -575,7 +578,8 @@ fn readme(data: &Data, reports: &[FigureReport], shared_s: f64, total_s: f64) ->
     let _ = writeln!(
         out,
         "\nFigs. 1–3 of the paper are drawings (the machine, its frames, the Simscape \
-         block diagram) and have no data.\n"
+         block diagram) and have no data. At the end: [how the branch counts compare with \
+         Lyapunov exponents](#lyapunov).\n"
     );
     for r in reports {
         let _ = writeln!(out, "<a id=\"fig-{}\"></a>\n", r.number);
@@ -588,50 +592,108 @@ fn readme(data: &Data, reports: &[FigureReport], shared_s: f64, total_s: f64) ->
         }
         let _ = writeln!(out);
     }
-    out.push_str(&lyapunov_note(data));
+    out.push_str(&lyapunov_note(data, reports));
     out
 }
 
-/// How the branch-count and Lyapunov classifications compare on the fixed-c_PTO sweeps.
-fn lyapunov_note(data: &Data) -> String {
+/// How the branch-count and Lyapunov classifications compare on every steady state the
+/// figures classified.
+fn lyapunov_note(data: &Data, reports: &[FigureReport]) -> String {
     let mut out = String::new();
+    let _ = writeln!(out, "<a id=\"lyapunov\"></a>\n");
     let _ = writeln!(out, "## Branch counts and Lyapunov exponents\n");
     let _ = writeln!(
         out,
         "The paper calls a response chaotic when its series has more than 16 branches and \
-         notes that this is no rigorous test. Every steady state of the T = 5 s, 8° sweep \
-         (Figs. 12–13) also has its largest Lyapunov exponent λ (Benettin, from the \
-         variational equations of the generated Jacobian). Chaotic by branches should mean \
-         λ > 0, periodic λ < 0.\n"
+         notes that this is no rigorous test. Every steady state classified here (after {} \
+         transient periods, branches over {} periods) also has its largest Lyapunov exponent \
+         λ over {} periods (Benettin, from the variational equations of the generated \
+         Jacobian). No period ≤ 16 in ε̇_m should mean λ > 0, a period λ < 0.\n",
+        data.settings.regime.transient_periods,
+        data.settings.regime.window_periods,
+        data.settings.regime.lyapunov_periods
     );
-    let rows: Vec<&RegimeReport> = data.fixed_t5.iter().collect();
-    let cmp = common::compare_lyapunov(&rows);
-    let _ = writeln!(out, "{}\n", cmp.summary);
-    if !cmp.disagreements.is_empty() {
-        let _ = writeln!(out, "Where they disagree:\n");
+    let mut sets: Vec<(String, Vec<&RegimeReport>)> = vec![(
+        format!(
+            "T = 5 s, 8° pitch, c_PTO = 0 … {} (Figs. 12–13)",
+            common::num(data.settings.c_max)
+        ),
+        data.fixed_t5.iter().collect(),
+    )];
+    for r in reports {
+        for (label, states) in &r.steady_states {
+            sets.push((
+                format!("{label} (Fig. {})", r.number),
+                states.iter().collect(),
+            ));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "| steady states | cases | no period ≤ 16 | λ > 0 | agree |"
+    );
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|");
+    let mut disagreements: Vec<(String, &RegimeReport)> = Vec::new();
+    let (mut all, mut all_agree) = (0, 0);
+    for (label, rows) in &sets {
+        let cmp = common::compare_lyapunov(rows);
         let _ = writeln!(
             out,
-            "| c_PTO (N m s/rad) | branches ε̇_m | branches ε̇_a | λ (1/s) |"
+            "| {label} | {} | {} | {} | {} |",
+            cmp.total, cmp.chaotic, cmp.positive, cmp.agree
         );
-        let _ = writeln!(out, "|---:|---|---|---:|");
-        for r in &cmp.disagreements {
+        all += cmp.total;
+        all_agree += cmp.agree;
+        disagreements.extend(cmp.disagreements.into_iter().map(|r| (label.clone(), r)));
+    }
+    let near = disagreements
+        .iter()
+        .filter(|(_, r)| {
+            r.lyapunov_per_s
+                .is_some_and(|l| l.abs() < common::LYAPUNOV_NOISE)
+        })
+        .count();
+    let _ = writeln!(
+        out,
+        "\nIn all, the two agree on {all_agree} of {all} steady states ({:.0} %); of the {} \
+         disagreements, {near} {} |λ| < {}/s.\n",
+        100.0 * all_agree as f64 / all.max(1) as f64,
+        disagreements.len(),
+        if near == 1 { "has" } else { "have" },
+        common::LYAPUNOV_NOISE
+    );
+    if !disagreements.is_empty() {
+        let _ = writeln!(
+            out,
+            "| case | c_PTO (N m s/rad) | period of ε̇_m | of ε̇_a | λ (1/s) | reading |"
+        );
+        let _ = writeln!(out, "|---|---:|---|---|---:|---|");
+        for (label, r) in &disagreements {
+            let lam = r.lyapunov_per_s.unwrap_or(f64::NAN);
+            let reading = if lam.abs() < common::LYAPUNOV_NOISE {
+                "λ ≈ 0: at a bifurcation (a period doubling or the edge of a chaotic band)"
+            } else if r.branches.is_some() {
+                "λ > 0 although ε̇_m repeats within 0.5 % over the window: weak chaos that \
+                 the branch test takes for a long period"
+            } else {
+                "λ < 0 although no period ≤ 16 fits: a longer period, a quasi-periodic \
+                 response or a slow transient"
+            };
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {:.4} |",
+                "| {label} | {} | {} | {} | {:+.4} | {reading} |",
                 common::num(r.c_pto),
-                common::branches_text(r.branches, r.chaotic),
-                common::branches_text(r.branches_amplitude, false),
-                r.lyapunov_per_s.unwrap_or(f64::NAN)
+                common::branches_text(r.branches),
+                common::branches_text(r.branches_amplitude),
+                lam
             );
         }
         let _ = writeln!(out);
     }
     let _ = writeln!(
         out,
-        "A small |λ| (below {:.2}/s here) is within the estimate's own noise over {} \
-         periods: such cases sit near a bifurcation (a period doubling, or the edge of a \
-         chaotic band), where a long transient or a quasi-periodic response can defeat \
-         the branch test while λ ≈ 0.",
+        "The branch test is the paper's and what the figures show; λ is the rigorous test. \
+         |λ| below {}/s (over {} periods) is read as λ ≈ 0 here.",
         common::LYAPUNOV_NOISE,
         data.settings.regime.lyapunov_periods
     );
