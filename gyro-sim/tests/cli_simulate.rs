@@ -283,21 +283,7 @@ fn rejects(args: &[&str], flag: &str, value: &str) {
     let mut all = vec!["simulate"];
     all.extend_from_slice(args);
     all.extend_from_slice(&["--out", s(&csv), "--plot", s(&png)]);
-    let o = run(&all);
-    assert_eq!(o.code, 2, "{args:?}: exit {}, stderr {}", o.code, o.stderr);
-    assert!(o.stderr.starts_with("error: "), "{args:?}: {}", o.stderr);
-    assert!(
-        o.stderr.contains(flag),
-        "{args:?}: flag {flag} not in: {}",
-        o.stderr
-    );
-    assert!(
-        o.stderr.contains(value),
-        "{args:?}: value {value} not in: {}",
-        o.stderr
-    );
-    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
-    assert!(o.stdout.is_empty(), "{args:?}: stdout {}", o.stdout);
+    assert_usage_error(&run(&all), args, flag, value);
     assert!(
         entries(dir.path()).is_empty(),
         "{args:?}: {:?}",

@@ -551,21 +551,7 @@ fn power_map_json_and_csv() {
 
 /// Exit 2, the message names the flag and the value, nothing on stdout, no file.
 fn rejects(args: &[&str], flag: &str, value: &str) {
-    let o = run(args);
-    assert_eq!(o.code, 2, "{args:?}: exit {}, stderr {}", o.code, o.stderr);
-    assert!(o.stderr.starts_with("error: "), "{args:?}: {}", o.stderr);
-    assert!(
-        o.stderr.contains(flag),
-        "{args:?}: no {flag} in {}",
-        o.stderr
-    );
-    assert!(
-        o.stderr.contains(value),
-        "{args:?}: no {value} in {}",
-        o.stderr
-    );
-    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
-    assert!(o.stdout.is_empty(), "{args:?}: {}", o.stdout);
+    assert_usage_error(&run(args), args, flag, value);
 }
 
 #[test]

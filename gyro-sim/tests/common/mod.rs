@@ -58,3 +58,22 @@ pub fn entries(dir: &Path) -> Vec<String> {
 pub fn workspace_file(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
 }
+
+/// Asserts a usage error: exit 2, a message `error: …` naming `flag` and `value`, no
+/// panic, nothing on stdout.
+pub fn assert_usage_error(o: &Out, args: &[&str], flag: &str, value: &str) {
+    assert_eq!(o.code, 2, "{args:?}: exit {}, stderr {}", o.code, o.stderr);
+    assert!(o.stderr.starts_with("error: "), "{args:?}: {}", o.stderr);
+    assert!(
+        o.stderr.contains(flag),
+        "{args:?}: no {flag} in {}",
+        o.stderr
+    );
+    assert!(
+        o.stderr.contains(value),
+        "{args:?}: no {value} in {}",
+        o.stderr
+    );
+    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+    assert!(o.stdout.is_empty(), "{args:?}: stdout {}", o.stdout);
+}
