@@ -289,29 +289,14 @@ impl Chirp {
     }
 
     fn pitch_offset(&self) -> f64 {
-        if self.amplitude[PITCH] < 0.0 {
-            0.5
-        } else {
-            0.0
-        }
+        super::pitch_maximum_offset(self.amplitude[PITCH])
     }
 }
 
 impl Excitation for Chirp {
     fn motion(&self, t: f64) -> PlatformMotion {
-        let (s, c) = self.phase(t).sin_cos();
         let (w, dw) = self.phase_rates(t);
-        let (rate, accel) = (-w * s, -(dw * s + w * w * c));
-        let mut m = PlatformMotion::default();
-        for i in 0..3 {
-            let a = self.amplitude[i];
-            if a != 0.0 {
-                m.angle[i] = a * c;
-                m.rate[i] = a * rate;
-                m.accel[i] = a * accel;
-            }
-        }
-        m
+        super::cosine_motion(&self.amplitude, self.phase(t).sin_cos(), w, dw)
     }
 
     fn forcing_period(&self, t: f64) -> f64 {

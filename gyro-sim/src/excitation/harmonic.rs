@@ -19,9 +19,6 @@ pub struct Harmonic {
     amplitude: [f64; 3],
     period: f64,
     omega: f64,
-    /// A_i ω_r, A_i ω_r² (precomputed for [`Excitation::motion`]).
-    amp_omega: [f64; 3],
-    amp_omega2: [f64; 3],
 }
 
 impl Harmonic {
@@ -35,8 +32,6 @@ impl Harmonic {
             amplitude,
             period,
             omega,
-            amp_omega: amplitude.map(|a| a * omega),
-            amp_omega2: amplitude.map(|a| a * omega * omega),
         })
     }
 
@@ -70,26 +65,13 @@ impl Harmonic {
 
     /// ½ when the pitch maxima sit at cos = −1 (θ_a < 0), else 0.
     fn pitch_offset(&self) -> f64 {
-        if self.amplitude[PITCH] < 0.0 {
-            0.5
-        } else {
-            0.0
-        }
+        super::pitch_maximum_offset(self.amplitude[PITCH])
     }
 }
 
 impl Excitation for Harmonic {
     fn motion(&self, t: f64) -> PlatformMotion {
-        let (s, c) = (self.omega * t).sin_cos();
-        let mut m = PlatformMotion::default();
-        for i in 0..3 {
-            if self.amplitude[i] != 0.0 {
-                m.angle[i] = self.amplitude[i] * c;
-                m.rate[i] = -self.amp_omega[i] * s;
-                m.accel[i] = -self.amp_omega2[i] * c;
-            }
-        }
-        m
+        super::cosine_motion(&self.amplitude, (self.omega * t).sin_cos(), self.omega, 0.0)
     }
 
     fn forcing_period(&self, _t: f64) -> f64 {

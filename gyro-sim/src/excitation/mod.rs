@@ -101,6 +101,35 @@ impl ExcitationError {
     }
 }
 
+/// The motion of axes that all follow `A_i cos φ(t)` with one phase: angle `A cos φ`,
+/// rate `−A φ̇ sin φ`, acceleration `−A (φ̈ sin φ + φ̇² cos φ)`, given `(sin φ, cos φ)`,
+/// φ̇ and φ̈. Axes with zero amplitude stay exactly at rest.
+#[inline(always)]
+pub(crate) fn cosine_motion(
+    amplitude: &[f64; 3],
+    (s, c): (f64, f64),
+    phase_rate: f64,
+    phase_accel: f64,
+) -> PlatformMotion {
+    let rate = -phase_rate * s;
+    let accel = -(phase_accel * s + phase_rate * phase_rate * c);
+    let mut m = PlatformMotion::default();
+    for (i, &a) in amplitude.iter().enumerate() {
+        if a != 0.0 {
+            m.angle[i] = a * c;
+            m.rate[i] = a * rate;
+            m.accel[i] = a * accel;
+        }
+    }
+    m
+}
+
+/// The phase, in cycles, of the pitch maxima of `θ_a cos φ`: 0 for θ_a ≥ 0, ½ for θ_a < 0
+/// (where the cosine is at its minimum).
+pub(crate) fn pitch_maximum_offset(pitch_amplitude: f64) -> f64 {
+    if pitch_amplitude < 0.0 { 0.5 } else { 0.0 }
+}
+
 /// Checks `x` is finite and strictly positive.
 pub(crate) fn positive(field: &'static str, x: f64) -> Result<f64, ExcitationError> {
     if x.is_finite() && x > 0.0 {
