@@ -13,7 +13,6 @@ use crate::excitation::{Chirp, Direction, Excitation, Sweep};
 use crate::integrate::Options;
 use crate::pto::PtoLaw;
 use crate::simulate::{Integrator, Run, run};
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// Settings of a chirp study.
@@ -165,12 +164,7 @@ pub fn chirp_map(
         .iter()
         .flat_map(|&a| directions.iter().map(move |&d| (a, d)))
         .collect();
-    cases
-        .par_iter()
-        .map(|&(a, d)| {
-            let r = chirp_response(model, a, d, opts);
-            progress.tick();
-            r
-        })
-        .collect()
+    super::par_cases(&cases, progress, |&(a, d)| {
+        chirp_response(model, a, d, opts)
+    })
 }

@@ -51,6 +51,28 @@ impl Progress for indicatif::ProgressBar {
     }
 }
 
+/// Runs `case` on every element of `cases` in parallel, ticking `progress` as each
+/// finishes; results come back in input order, so they do not depend on the thread count.
+pub(crate) fn par_cases<C, R>(
+    cases: &[C],
+    progress: &dyn Progress,
+    case: impl Fn(&C) -> Result<R, StudyError> + Sync,
+) -> Result<Vec<R>, StudyError>
+where
+    C: Sync,
+    R: Send,
+{
+    use rayon::prelude::*;
+    cases
+        .par_iter()
+        .map(|c| {
+            let r = case(c);
+            progress.tick();
+            r
+        })
+        .collect()
+}
+
 /// The count of a branch classification as JSON wants it: the number, or none.
 pub(crate) fn count(b: crate::analysis::BranchCount) -> Option<usize> {
     b.branches()

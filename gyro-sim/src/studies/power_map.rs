@@ -6,7 +6,6 @@ use super::sweep::ramp_sweep;
 use super::{Progress, StudyError};
 use crate::equations::Equations;
 use crate::excitation::Harmonic;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// Settings of the power map.
@@ -80,12 +79,5 @@ pub fn power_map(
         .iter()
         .flat_map(|&p| amplitudes_deg.iter().map(move |&a| (p, a)))
         .collect();
-    cases
-        .par_iter()
-        .map(|&(p, a)| {
-            let r = power_point(model, p, a, opts);
-            progress.tick();
-            r
-        })
-        .collect()
+    super::par_cases(&cases, progress, |&(p, a)| power_point(model, p, a, opts))
 }

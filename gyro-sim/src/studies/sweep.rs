@@ -12,7 +12,6 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::Options;
 use crate::pto::PtoLaw;
 use crate::simulate::{Integrator, Run, run};
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// The best of a sweep.
@@ -31,14 +30,9 @@ pub fn sweep_fixed(
     opts: &RegimeOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<RegimeReport>, StudyError> {
-    c_values
-        .par_iter()
-        .map(|&c| {
-            let r = regime(model, jacobian, excitation, c, opts);
-            progress.tick();
-            r
-        })
-        .collect()
+    super::par_cases(c_values, progress, |&c| {
+        regime(model, jacobian, excitation, c, opts)
+    })
 }
 
 /// The point of largest mean power (the first of equals).
