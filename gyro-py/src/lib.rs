@@ -9,16 +9,13 @@
 //! point: the samples come back as arrays, the summaries as the JSON text `--json`
 //! prints.
 //!
-//! Runs release the GIL and run on a thread of their own while the calling thread polls
-//! for signals every 50 ms: Ctrl-C raises `KeyboardInterrupt` there after stopping the
-//! run ([`gyro_engine::integrate::interrupt`]).
+//! Runs release the GIL; Ctrl-C stops them ([`gyro_engine::integrate::interrupt`], from a
+//! SIGINT handler of ours installed while a run is under way) and raises
+//! `KeyboardInterrupt`.
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::{Arc, Condvar, Mutex};
-use std::time::Duration;
 
-use gyro_engine::integrate::interrupt;
 use gyro_sim::cli::args::ReadSpec;
 use gyro_sim::cli::cases::{self, SpecTexts, Study};
 use gyro_sim::cli::{self, CliError, Command, Invocation};
@@ -42,9 +39,6 @@ create_exception!(
     "A run that failed (the integration diverged, a step budget ran out): the command \
      line's exit status 1, with the time and state where it happened."
 );
-
-/// How often the calling thread looks for Ctrl-C while a run goes on.
-const POLL: Duration = Duration::from_millis(50);
 
 /// A spec, read and validated.
 #[pyclass(module = "gyro", name = "Spec", frozen)]
@@ -190,55 +184,135 @@ fn to_py(f: Failure) -> PyErr {
     }
 }
 
-/// Signals the calling thread when the worker ends, however it ends.
-struct DoneGuard(Arc<(Mutex<bool>, Condvar)>);
-
-impl Drop for DoneGuard {
-    fn drop(&mut self) {
-        let (m, c) = &*self.0;
-        *m.lock().unwrap_or_else(|e| e.into_inner()) = true;
-        c.notify_all();
-    }
-}
-
-/// Runs `f` on a thread of its own with the GIL released; every [`POLL`] the calling
-/// thread checks for signals, and on Ctrl-C stops the run
-/// ([`interrupt::request`]), waits for it and raises `KeyboardInterrupt`.
+/// Runs `f` with the GIL released, on the calling thread; SIGINT (Ctrl-C) meanwhile
+/// stops the run ([`sigint`]) and raises `KeyboardInterrupt` (or whatever Python's own
+/// SIGINT handler raises) once it has returned.
 fn interruptible<T: Send>(
     py: Python<'_>,
     f: impl FnOnce() -> Result<T, Failure> + Send,
 ) -> PyResult<T> {
-    let done = Arc::new((Mutex::new(false), Condvar::new()));
-    std::thread::scope(|s| {
-        let guard = DoneGuard(done.clone());
-        let handle = s.spawn(move || {
-            let _guard = guard;
-            f()
-        });
-        loop {
-            let finished = py.detach(|| {
-                let (m, c) = &*done;
-                let lock = m.lock().unwrap_or_else(|e| e.into_inner());
-                let (lock, _) = c
-                    .wait_timeout_while(lock, POLL, |d| !*d)
-                    .unwrap_or_else(|e| e.into_inner());
-                *lock
-            });
-            if finished {
-                break;
+    let (result, fired) = py.detach(|| {
+        let _watch = sigint::Watch::start();
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+        (r, sigint::fired())
+    });
+    if fired {
+        // Python's handler was told of the signal too (ours chains to it): run it now.
+        py.check_signals()?;
+    }
+    match result {
+        Ok(r) => r.map_err(to_py),
+        Err(_) => Err(to_py(Failure::Panic)),
+    }
+}
+
+/// Ctrl-C during a run. Python's SIGINT handler only records the signal for the
+/// interpreter to act on between bytecodes, which never come while Rust runs; so while
+/// any run is under way, our handler is installed in its place: it asks every run to stop
+/// ([`interrupt::request`]) and then calls Python's handler, which records the signal as
+/// usual. The run returns, the handler is put back, and [`interruptible`] lets Python
+/// act on the signal. No thread per call: the run stays on the calling thread, so a short
+/// call costs no thread hand-over.
+#[cfg(unix)]
+mod sigint {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+    use gyro_engine::integrate::interrupt;
+
+    /// The handler ours replaced (a function's address, or SIG_DFL), for the chain.
+    static PREVIOUS: AtomicUsize = AtomicUsize::new(0);
+    static FIRED: AtomicBool = AtomicBool::new(false);
+    /// Runs under way, and the action to put back when the last one ends.
+    static ACTIVE: Mutex<(usize, Option<libc::sigaction>)> = Mutex::new((0, None));
+
+    extern "C" fn on_sigint(signal: libc::c_int) {
+        // Async-signal-safe: atomic stores, and a call of the previous handler, itself a
+        // signal handler.
+        interrupt::request();
+        FIRED.store(true, Ordering::SeqCst);
+        let previous = PREVIOUS.load(Ordering::SeqCst);
+        if previous != libc::SIG_DFL && previous != libc::SIG_IGN {
+            // SAFETY: `previous` is the address of the handler that was installed for
+            // SIGINT (an `extern "C" fn(c_int)`, as sigaction left it).
+            let f: extern "C" fn(libc::c_int) = unsafe { std::mem::transmute(previous) };
+            f(signal);
+        }
+    }
+
+    /// Our handler for as long as a run is under way.
+    pub struct Watch;
+
+    impl Watch {
+        pub fn start() -> Watch {
+            let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+            if active.0 == 0 {
+                FIRED.store(false, Ordering::SeqCst);
+                // SAFETY: sigaction with a zeroed struct reads the current action; the new
+                // one is a plain handler with an empty mask.
+                unsafe {
+                    let mut old: libc::sigaction = std::mem::zeroed();
+                    if libc::sigaction(libc::SIGINT, std::ptr::null(), &mut old) == 0
+                        && old.sa_sigaction != libc::SIG_IGN
+                        && old.sa_flags & libc::SA_SIGINFO == 0
+                    {
+                        PREVIOUS.store(old.sa_sigaction, Ordering::SeqCst);
+                        let mut new: libc::sigaction = std::mem::zeroed();
+                        new.sa_sigaction = on_sigint as extern "C" fn(libc::c_int) as usize;
+                        libc::sigemptyset(&mut new.sa_mask);
+                        new.sa_flags = old.sa_flags & libc::SA_ONSTACK;
+                        if libc::sigaction(libc::SIGINT, &new, std::ptr::null_mut()) == 0 {
+                            active.1 = Some(old);
+                        }
+                    }
+                }
             }
-            if let Err(e) = py.check_signals() {
-                interrupt::request();
-                let _ = py.detach(move || handle.join());
+            active.0 += 1;
+            Watch
+        }
+    }
+
+    impl Drop for Watch {
+        fn drop(&mut self) {
+            let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+            active.0 -= 1;
+            if active.0 == 0 {
+                if let Some(old) = active.1.take() {
+                    // SAFETY: puts back the action read in `start`.
+                    unsafe {
+                        libc::sigaction(libc::SIGINT, &old, std::ptr::null_mut());
+                    }
+                    if FIRED.load(Ordering::SeqCst) && old.sa_sigaction == libc::SIG_DFL {
+                        // No Python handler to tell: the default action, as without us.
+                        // SAFETY: raising a signal in this process.
+                        unsafe {
+                            libc::raise(libc::SIGINT);
+                        }
+                    }
+                }
                 interrupt::clear();
-                return Err(e);
             }
         }
-        match handle.join() {
-            Ok(r) => r.map_err(to_py),
-            Err(_) => Err(to_py(Failure::Panic)),
+    }
+
+    /// Whether SIGINT came since the first of the runs under way started.
+    pub fn fired() -> bool {
+        FIRED.load(Ordering::SeqCst)
+    }
+}
+
+/// Elsewhere: no handler of ours; a run goes on to its end.
+#[cfg(not(unix))]
+mod sigint {
+    pub struct Watch;
+    impl Watch {
+        pub fn start() -> Watch {
+            Watch
         }
-    })
+    }
+    pub fn fired() -> bool {
+        false
+    }
 }
 
 /// `argv` with `--spec=PATH` after the command when the spec came from a file (for the

@@ -237,14 +237,20 @@ impl ReadSpec {
         }
     }
 
-    /// The embedded default spec.
+    /// The embedded default spec (parsed once per process: the Python package reads it
+    /// for every call that names no spec).
     pub fn embedded() -> ReadSpec {
-        let source = SpecSource::embedded();
-        ReadSpec {
-            origin: source.path.clone(),
-            spec: Spec::default_spec(),
-            source,
-        }
+        static EMBEDDED: std::sync::OnceLock<ReadSpec> = std::sync::OnceLock::new();
+        EMBEDDED
+            .get_or_init(|| {
+                let source = SpecSource::embedded();
+                ReadSpec {
+                    origin: source.path.clone(),
+                    spec: Spec::default_spec(),
+                    source,
+                }
+            })
+            .clone()
     }
 
     /// The one-coordinate equations of kind `model` for this spec.

@@ -245,11 +245,31 @@ pub fn provenance(
 /// [`Invocation`] to run it under (`command_line` is `argv`). Clap's errors as clap
 /// reports them.
 pub fn parse(argv: &[String]) -> Result<(Cli, Invocation), clap::Error> {
-    let matches = Cli::command().try_get_matches_from(argv)?;
+    // Only the command asked for is built: building every command's flags costs more than
+    // a short run (the Python package parses once per call).
+    let command = match argv.get(1).and_then(|name| one_command(name)) {
+        Some(sub) => clap::Command::new("gyro-sim").subcommand(sub),
+        None => Cli::command(),
+    };
+    let matches = command.try_get_matches_from(argv)?;
     let cli = Cli::from_arg_matches(&matches)?;
     let inv = Invocation {
         explicit: explicit_ids(&matches),
         command_line: Some(argv.to_vec()),
     };
     Ok((cli, inv))
+}
+
+/// The clap command of the run or study `name` alone, as [`Cli`] has it.
+fn one_command(name: &str) -> Option<clap::Command> {
+    use clap::Args;
+    let c = clap::Command::new(name.to_owned());
+    Some(match name {
+        "simulate" => simulate::SimulateArgs::augment_args(c),
+        "regime" => regime::RegimeArgs::augment_args(c),
+        "sweep-pto" => sweep_pto::SweepPtoArgs::augment_args(c),
+        "chirp-map" => chirp_map::ChirpMapArgs::augment_args(c),
+        "power-map" => power_map::PowerMapArgs::augment_args(c),
+        _ => return None,
+    })
 }
