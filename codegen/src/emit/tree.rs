@@ -125,14 +125,21 @@ fn module_doc(spec: &Spec, models: &TreeModels) -> String {
          joint's subtree balanced about its joint point, Kane's form for free platform\n \
          rotations), solved by an unrolled LDLᵀ, and the reaction moment the joints put on\n \
          the platform. Cost per evaluation of q̈: {} specialised, {} parametric (+ {} once\n \
-         per parameter set).",
+         per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` ({} + {} specialised),\n \
+         `linear` and `mathieu` the truncations of q̈ about rest (§8.6; {} and {}\n \
+         specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]\n \
+         and [`MathieuModel`] run them.",
         spec.model.name,
         spec.joint.len(),
         names.len(),
         names.join(", "),
         s.ops_accelerations,
         p.ops_accelerations,
-        p.ops_once
+        p.ops_once,
+        s.jacobian.ops,
+        s.jacobian.ops_solve,
+        s.reduced.linear.ops,
+        s.reduced.mathieu.ops,
     )
 }
 

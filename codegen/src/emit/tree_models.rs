@@ -6,6 +6,7 @@ use super::program::{bound_roots, statements, value};
 use super::tree::{Reading, arguments, constants_type, flavour_words, lit};
 use crate::expr::eval::topological;
 use crate::expr::{ExprId, Pool};
+use crate::ModelKind;
 use crate::mechanics::Flavour;
 use crate::mechanics::tree::TreeSystem;
 use crate::models::tree::{TreeDerivation, TreeModels};
@@ -112,9 +113,12 @@ fn reduced_fn(sys: &TreeSystem, m: &TreeReduced, flavour: Flavour) -> TokenStrea
     let args = arguments(sys, &used, false);
     let k = r.constants_argument(&sys.pool, r.roots);
     let name = r.name("accelerations");
+    let title = match m.kind {
+        ModelKind::Mathieu => "Mathieu",
+        _ => "linear",
+    };
     let doc = format!(
-        " The accelerations q̈ (rad/s²) of the {} model, {}. Cost per call: {}.",
-        m.kind.name(),
+        " The accelerations q̈ (rad/s²) of the {title} model, {}. Cost per call: {}.",
         flavour_words(flavour),
         m.ops
     );
