@@ -377,7 +377,7 @@ impl Constants {
         }
     }
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers folded in. Cost per call: 37 ops (18 add, 19 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers folded in. Cost per call: 37 ops (18 add, 19 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations(
@@ -403,7 +403,7 @@ pub fn accelerations(
             - motion.accel[2] * q[0],
     ]
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 130 ops (65 add, 65 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 130 ops (65 add, 65 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations_parametric(

@@ -6,7 +6,10 @@
  joint's subtree balanced about its joint point, Kane's form for free platform
  rotations), solved by an unrolled LDLᵀ, and the reaction moment the joints put on
  the platform. Cost per evaluation of q̈: 167 ops (55 add, 108 mul, 0 div, 4 trig) specialised, 590 ops (234 add, 352 mul, 0 div, 4 trig) parametric (+ 148 ops (52 add, 96 mul, 0 div, 0 trig) once
- per parameter set).*/
+ per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (310 ops (98 add, 208 mul, 0 div, 4 trig) + 13 ops (1 add, 10 mul, 2 div, 0 trig) specialised),
+ `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 24 ops (12 add, 12 mul, 0 div, 0 trig) and 37 ops (18 add, 19 mul, 0 div, 0 trig)
+ specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
+ and [`MathieuModel`] run them.*/
 pub mod full;
 pub mod jacobian;
 pub mod linear;

@@ -302,7 +302,7 @@ impl Constants {
         }
     }
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers folded in. Cost per call: 41 ops (19 add, 22 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers folded in. Cost per call: 41 ops (19 add, 22 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations(
@@ -335,7 +335,7 @@ pub fn accelerations(
             - 34.68803830933458 * motion.rate[0] * q[1],
     ]
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 107 ops (52 add, 55 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 107 ops (52 add, 55 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations_parametric(

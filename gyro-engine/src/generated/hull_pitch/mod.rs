@@ -6,7 +6,10 @@
  joint's subtree balanced about its joint point, Kane's form for free platform
  rotations), solved by an unrolled LDLᵀ, and the reaction moment the joints put on
  the platform. Cost per evaluation of q̈: 154 ops (51 add, 100 mul, 0 div, 3 trig) specialised, 522 ops (205 add, 314 mul, 0 div, 3 trig) parametric (+ 138 ops (53 add, 85 mul, 0 div, 0 trig) once
- per parameter set).*/
+ per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (433 ops (132 add, 298 mul, 0 div, 3 trig) + 38 ops (12 add, 23 mul, 3 div, 0 trig) specialised),
+ `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 18 ops (9 add, 9 mul, 0 div, 0 trig) and 41 ops (19 add, 22 mul, 0 div, 0 trig)
+ specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
+ and [`MathieuModel`] run them.*/
 pub mod full;
 pub mod jacobian;
 pub mod linear;

@@ -158,7 +158,7 @@ impl Constants {
         }
     }
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers folded in. Cost per call: 28 ops (14 add, 14 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers folded in. Cost per call: 28 ops (14 add, 14 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations(
@@ -185,7 +185,7 @@ pub fn accelerations(
             - 34.68803830933458 * motion.rate[1],
     ]
 }
-/// The accelerations q̈ (rad/s²) of the mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 56 ops (26 add, 30 mul, 0 div, 0 trig).
+/// The accelerations q̈ (rad/s²) of the Mathieu model, with the spec's numbers read from precomputed [`Constants`]. Cost per call: 56 ops (26 add, 30 mul, 0 div, 0 trig).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations_parametric(

@@ -6,7 +6,10 @@
  joint's subtree balanced about its joint point, Kane's form for free platform
  rotations), solved by an unrolled LDLᵀ, and the reaction moment the joints put on
  the platform. Cost per evaluation of q̈: 121 ops (41 add, 76 mul, 0 div, 4 trig) specialised, 349 ops (129 add, 216 mul, 0 div, 4 trig) parametric (+ 228 ops (94 add, 134 mul, 0 div, 0 trig) once
- per parameter set).*/
+ per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (132 ops (43 add, 85 mul, 0 div, 4 trig) + 6 ops (0 add, 4 mul, 2 div, 0 trig) specialised),
+ `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 15 ops (8 add, 7 mul, 0 div, 0 trig) and 28 ops (14 add, 14 mul, 0 div, 0 trig)
+ specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
+ and [`MathieuModel`] run them.*/
 pub mod full;
 pub mod jacobian;
 pub mod linear;
