@@ -11,9 +11,11 @@ use plotters::prelude::*;
 
 use super::Class;
 use super::{
-    Entry, Labels, STYLE, legend_height, legend_rows, row_label_spacing, row_labels, runs,
+    Entry, Labels, ROWS_STYLE, STYLE, legend_band, legend_height, legend_rows, row_label_spacing,
+    row_labels, runs,
 };
 use crate::draw::{self, Area, Axes, DrawResult, RenderError, Swatch};
+use crate::figures::classes;
 use gyro_engine::studies::{ChirpResponse, ChirpWindow};
 
 /// The PNG's size, px.
@@ -165,18 +167,11 @@ impl ChirpPlot {
 
     /// The classes of the strips, by branch count, then chaotic, then undetermined.
     pub fn classes_present(&self) -> Vec<Class> {
-        let mut v: Vec<Class> = self
-            .lines
-            .iter()
-            .flat_map(|l| l.cells.iter().map(|c| c.class))
-            .collect();
-        v.sort_by_key(|c| match c {
-            Class::Periodic(n) => *n,
-            Class::Chaotic => 100,
-            Class::Undetermined => 101,
-        });
-        v.dedup();
-        v
+        classes::present(
+            self.lines
+                .iter()
+                .flat_map(|l| l.cells.iter().map(|c| c.class)),
+        )
     }
 
     /// The amplitudes the legend names: all up to [`MAX_LEGEND`], else every k-th and
@@ -241,12 +236,8 @@ impl ChirpPlot {
 /// Draws the plot into the PNG file `path`: the title band, the amplitudes' legend, the
 /// two panels, the strips and the classes' legend.
 pub fn render(path: &Path, data: &ChirpPlot, labels: &Labels) -> Result<(), RenderError> {
-    draw::render(path, SIZE, |root| {
-        let body = draw::header(root, &labels.title, &labels.subtitle, &STYLE)?;
-        let entries = data.legend();
-        let band = legend_height(&entries, 100, SIZE.0);
-        let (legend, rest) = body.split_vertically(band);
-        legend_rows(&legend, &entries, (100, 6))?;
+    labels.draw_png(path, SIZE, |body| {
+        let rest = legend_band(body, &data.legend())?;
         let classes = data.strip_legend();
         let classes_band = legend_height(&classes, 100, SIZE.0);
         let h = rest.dim_in_pixel().1;
@@ -306,10 +297,6 @@ fn draw_panel(area: &Area<'_>, data: &ChirpPlot, (y_desc, series): (&str, Series
 fn draw_strips(area: &Area<'_>, data: &ChirpPlot) -> DrawResult {
     let (f0, f1) = data.frequency;
     let n = data.lines.len().max(1) as f64;
-    let style = draw::Style {
-        y_labels: 0,
-        ..STYLE.label_areas(56, 84)
-    };
     let mut ch = draw::chart(
         area,
         &Axes {
@@ -319,7 +306,7 @@ fn draw_strips(area: &Area<'_>, data: &ChirpPlot) -> DrawResult {
             x_desc: "instantaneous forcing frequency (Hz)",
             y_desc: "",
         },
-        &style,
+        &ROWS_STYLE,
     )?;
     let mut labels = Vec::new();
     for (k, line) in data.lines.iter().enumerate() {

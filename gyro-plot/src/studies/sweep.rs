@@ -10,7 +10,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::Class;
-use super::{Entry, Labels, STYLE, legend_height, legend_rows, row_labels, row_lines};
+use super::{Entry, Labels, ROWS_STYLE, STYLE, legend_band, row_labels, row_lines};
 use crate::draw::{self, Area, Axes, Chart, DrawResult, PowerScale, RenderError, Swatch};
 use gyro_engine::studies::{RampSweep, RegimeReport, SweepOptimum};
 
@@ -315,12 +315,8 @@ impl SweepPlot {
 /// Draws the plot into the PNG file `path`: the title band, the legend, the power panel
 /// and the branch panel.
 pub fn render(path: &Path, data: &SweepPlot, labels: &Labels) -> Result<(), RenderError> {
-    draw::render(path, SIZE, |root| {
-        let body = draw::header(root, &labels.title, &labels.subtitle, &STYLE)?;
-        let entries = data.legend();
-        let band = legend_height(&entries, 100, SIZE.0);
-        let (legend, panels) = body.split_vertically(band);
-        legend_rows(&legend, &entries, (100, 6))?;
+    labels.draw_png(path, SIZE, |body| {
+        let panels = legend_band(body, &data.legend())?;
         let h = panels.dim_in_pixel().1;
         let (top, bottom) = panels.split_vertically(h * 58 / 100);
         draw_power(&top, data)?;
@@ -375,10 +371,6 @@ fn draw_power(area: &Area<'_>, data: &SweepPlot) -> DrawResult {
 /// as squares, rows labelled by count, "> 16" and "?".
 fn draw_branches(area: &Area<'_>, data: &SweepPlot) -> DrawResult {
     let axis = data.branches;
-    let style = draw::Style {
-        y_labels: 0,
-        ..STYLE.label_areas(56, 84)
-    };
     let mut ch = draw::chart(
         area,
         &Axes {
@@ -388,7 +380,7 @@ fn draw_branches(area: &Area<'_>, data: &SweepPlot) -> DrawResult {
             x_desc: "c_PTO (N m s/rad)",
             y_desc: "branches of dε/dt_m",
         },
-        &style,
+        &ROWS_STYLE,
     )?;
     let labels = axis.labels();
     row_lines(&mut ch, labels.iter().map(|l| l.0))?;

@@ -23,7 +23,8 @@ use super::args::{
 use super::budget;
 use super::progress::CaseBar;
 use super::study::{
-    List, PlotFile, ToleranceArgs, check_plot, emit, emit_json, list, sig, study_failed, to_json,
+    List, PlotFile, ReportArgs, ToleranceArgs, check_plot, emit, emit_json, list, sig,
+    study_failed, to_json,
 };
 use super::study_model::{StudyLoaded, load_study};
 use gyro_engine::studies::Progress;
@@ -111,13 +112,8 @@ pub struct ChirpMapArgs {
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
 
-    /// Print the result as one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
-
-    /// No progress bar and no notes on stderr.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub report: ReportArgs,
 }
 
 /// One chirp in the JSON output.
@@ -286,7 +282,7 @@ pub fn main(args: &ChirpMapArgs) -> Result<(), CliError> {
     let prepared = prepare(args)?;
     let plot = PlotFile::claim(args.plot.as_deref())?;
     let cases = prepared.cases().len() as u64;
-    let bar = CaseBar::new(args.quiet, cases, "chirp-map");
+    let bar = CaseBar::new(args.report.quiet, cases, "chirp-map");
     let responses = prepared.run(&bar);
     bar.finish();
     let responses = responses?;
@@ -296,7 +292,7 @@ pub fn main(args: &ChirpMapArgs) -> Result<(), CliError> {
         write_plot(plot, args, model, opts, &responses)?;
     }
 
-    if args.json {
+    if args.report.json {
         let shown: Vec<ResponseJson<'_>> = responses.iter().map(|r| prepared.response(r)).collect();
         return emit_json("chirp-map", &prepared.json(&shown));
     }
@@ -327,7 +323,7 @@ fn write_plot(
 ) -> Result<(), CliError> {
     let data = studies::chirp_map::compute(responses, opts.period_range);
     let labels = plot_labels(args, model, opts);
-    plot.write(!args.quiet && !args.json, |p| {
+    plot.write(args.report.notes(), |p| {
         studies::chirp_map::render(p, &data, &labels)
     })
 }

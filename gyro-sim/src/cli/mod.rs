@@ -263,13 +263,14 @@ pub fn parse(argv: &[String]) -> Result<(Cli, Invocation), clap::Error> {
 /// The clap command of the run or study `name` alone, as [`Cli`] has it.
 fn one_command(name: &str) -> Option<clap::Command> {
     use clap::Args;
-    let c = clap::Command::new(name.to_owned());
-    Some(match name {
-        "simulate" => simulate::SimulateArgs::augment_args(c),
-        "regime" => regime::RegimeArgs::augment_args(c),
-        "sweep-pto" => sweep_pto::SweepPtoArgs::augment_args(c),
-        "chirp-map" => chirp_map::ChirpMapArgs::augment_args(c),
-        "power-map" => power_map::PowerMapArgs::augment_args(c),
+    // Matched to a `'static` name: clap takes owned names only with its `string` feature.
+    let (name, augment): (&'static str, fn(clap::Command) -> clap::Command) = match name {
+        "simulate" => ("simulate", simulate::SimulateArgs::augment_args),
+        "regime" => ("regime", regime::RegimeArgs::augment_args),
+        "sweep-pto" => ("sweep-pto", sweep_pto::SweepPtoArgs::augment_args),
+        "chirp-map" => ("chirp-map", chirp_map::ChirpMapArgs::augment_args),
+        "power-map" => ("power-map", power_map::PowerMapArgs::augment_args),
         _ => return None,
-    })
+    };
+    Some(augment(clap::Command::new(name)))
 }

@@ -23,8 +23,8 @@ use super::args::{MAX_AMPLITUDE_DEG, Num, SpecArgs, TreeArgs, num, positive};
 use super::budget;
 use super::progress::CaseBar;
 use super::study::{
-    List, PlotFile, ToleranceArgs, check_output_path, check_plot, check_stdout_conflict, emit,
-    emit_json, is_stdout, list, power, sig, study_failed, to_json,
+    List, PlotFile, ReportArgs, ToleranceArgs, check_output_path, check_plot,
+    check_stdout_conflict, emit, emit_json, is_stdout, list, power, sig, study_failed, to_json,
 };
 use super::study_model::{StudyLoaded, load_study};
 use super::sweep_pto::MIN_RAMP_PERIODS;
@@ -80,13 +80,8 @@ pub struct PowerMapArgs {
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
 
-    /// Print the result as one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
-
-    /// No progress bar and no notes on stderr.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub report: ReportArgs,
 }
 
 /// `gyro-sim power-map --json` (docs/cli.md §7), over points of any serialized form (the
@@ -148,7 +143,7 @@ pub fn prepare(args: &PowerMapArgs) -> Result<Prepared, CliError> {
     // period's steps, bounds the work.
     let ramp_s = args.ramp_periods as f64 * longest;
     budget::study("--ramp-periods with --periods", cases, ramp_s, shortest)?;
-    check_stdout_conflict(args.out.as_deref(), args.json)?;
+    check_stdout_conflict(args.out.as_deref(), args.report.json)?;
     if let Some(p) = &args.out
         && !is_stdout(p)
     {
@@ -241,7 +236,7 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
         };
     let plot = PlotFile::claim(args.plot.as_deref())?;
     let cases = prepared.cases().len() as u64;
-    let bar = CaseBar::new(args.quiet, cases, "power-map");
+    let bar = CaseBar::new(args.report.quiet, cases, "power-map");
     let points = prepared.run(&bar);
     bar.finish();
     let points = points?;
@@ -249,7 +244,7 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
     if let Some(plot) = plot {
         let labels = plot_labels(prepared.loaded.model.name(), opts, &points);
         let data = studies::power_map::compute(&points);
-        let note = !args.quiet && !args.json;
+        let note = args.report.notes();
         plot.write(note, |p| studies::power_map::render(p, &data, &labels))?;
     }
 
@@ -272,7 +267,7 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
             let text = serde_json::to_string(&json).map_err(std::io::Error::from);
             text.and_then(|t| write_sidecar(&p, &t)).map_err(failed)?;
         }
-        if !args.quiet && !args.json {
+        if args.report.notes() {
             let to = if mode == WriteMode::Stdout {
                 "to stdout".to_owned()
             } else {
@@ -281,7 +276,7 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
             eprintln!("wrote CSV {to} ({} rows)", points.len());
         }
     }
-    if args.json {
+    if args.report.json {
         emit_json("power-map", &json)
     } else if args.out.is_none() {
         emit(&prepared.tables(&points))
