@@ -192,8 +192,9 @@ pub fn solve_dense(m: &[f64], f: &[f64]) -> Vec<f64> {
         a.swap(c, pivot);
         for r in c + 1..n {
             let factor = a[r][c] / a[c][c];
-            for k in c..=n {
-                a[r][k] -= factor * a[c][k];
+            let (above, below) = a.split_at_mut(r);
+            for (x, y) in below[0][c..].iter_mut().zip(&above[c][c..]) {
+                *x -= factor * y;
             }
         }
     }

@@ -205,8 +205,8 @@ impl Factors {
                 },
             };
             let mut terms = vec![first];
-            for k in i + 1..n {
-                terms.push(term(true, vec![self.l[k][i].clone(), x[k].clone()]));
+            for (k, xk) in x.iter().enumerate().skip(i + 1) {
+                terms.push(term(true, vec![self.l[k][i].clone(), xk.clone()]));
             }
             x[i] = p.assign(format!("{prefix}x{i}"), terms, None, false);
         }

@@ -375,8 +375,8 @@ impl SymbolicLdlt {
     pub fn solve(&self, p: &mut Pool, f: &[ExprId]) -> Vec<ExprId> {
         let n = f.len();
         let mut z: Vec<ExprId> = Vec::with_capacity(n);
-        for i in 0..n {
-            let mut terms = vec![f[i]];
+        for (i, &fi) in f.iter().enumerate() {
+            let mut terms = vec![fi];
             for (k, &zk) in z.iter().enumerate() {
                 let t = p.mul(&[self.l[i][k], zk]);
                 terms.push(p.neg(t));
@@ -386,8 +386,8 @@ impl SymbolicLdlt {
         let mut x = vec![p.zero(); n];
         for i in (0..n).rev() {
             let mut terms = vec![p.div(z[i], self.d[i])];
-            for k in i + 1..n {
-                let t = p.mul(&[self.l[k][i], x[k]]);
+            for (k, &xk) in x.iter().enumerate().skip(i + 1) {
+                let t = p.mul(&[self.l[k][i], xk]);
                 terms.push(p.neg(t));
             }
             x[i] = p.add(&terms);
