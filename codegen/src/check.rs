@@ -191,11 +191,10 @@ pub fn solve_dense(m: &[f64], f: &[f64]) -> Vec<f64> {
             .unwrap_or(c);
         a.swap(c, pivot);
         for r in c + 1..n {
-            let (upper, lower) = a.split_at_mut(r);
-            let (pivot_row, row) = (&upper[c], &mut lower[0]);
-            let factor = row[c] / pivot_row[c];
-            for (x, p) in row[c..=n].iter_mut().zip(&pivot_row[c..=n]) {
-                *x -= factor * p;
+            let factor = a[r][c] / a[c][c];
+            let (above, below) = a.split_at_mut(r);
+            for (x, y) in below[0][c..].iter_mut().zip(&above[c][c..]) {
+                *x -= factor * y;
             }
         }
     }

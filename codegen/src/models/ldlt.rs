@@ -205,8 +205,8 @@ impl Factors {
                 },
             };
             let mut terms = vec![first];
-            for (l_k, x_k) in self.l[i + 1..n].iter().zip(&x[i + 1..n]) {
-                terms.push(term(true, vec![l_k[i].clone(), x_k.clone()]));
+            for (k, xk) in x.iter().enumerate().skip(i + 1) {
+                terms.push(term(true, vec![self.l[k][i].clone(), xk.clone()]));
             }
             x[i] = p.assign(format!("{prefix}x{i}"), terms, None, false);
         }
