@@ -5,8 +5,8 @@
 Each call's wall time in Python (perf_counter around ``gyro.simulate``) against the
 run's own ``wall_time_s`` (measured in Rust, from the first step to the last sample
 kept): the difference is everything the binding does — building the argument vector,
-the command line's parser and checks, the spec, the worker thread and the signal
-polling, the numpy arrays and the summary's JSON. Medians over ``--reps`` calls after
+the command line's parser and checks, the spec, the SIGINT handler put in place and
+back, the numpy arrays and the summary's JSON. Medians over ``--reps`` calls after
 two warm-up calls; the same run, 8° pitch at T = 5 s, c_PTO = 4000, a sample every
 0.01 s (30,001 rows of 8 columns).
 

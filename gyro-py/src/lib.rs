@@ -248,6 +248,9 @@ mod sigint {
             let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
             if active.0 == 0 {
                 FIRED.store(false, Ordering::SeqCst);
+                // A handler still running on another thread when the last run ended may
+                // have asked for a stop after it was cleared: not this run's signal.
+                interrupt::clear();
                 // SAFETY: sigaction with a zeroed struct reads the current action; the new
                 // one is a plain handler with an empty mask.
                 unsafe {
@@ -277,7 +280,9 @@ mod sigint {
             let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
             active.0 -= 1;
             if active.0 == 0 {
-                if let Some(old) = active.1.take() {
+                if let Some(old) = active.1.take()
+                    && still_ours()
+                {
                     // SAFETY: puts back the action read in `start`.
                     unsafe {
                         libc::sigaction(libc::SIGINT, &old, std::ptr::null_mut());
@@ -292,6 +297,17 @@ mod sigint {
                 }
                 interrupt::clear();
             }
+        }
+    }
+
+    /// Whether our handler is still SIGINT's: Python code on another thread may have set
+    /// a handler of its own (`signal.signal`) meanwhile, which is then left in place.
+    fn still_ours() -> bool {
+        // SAFETY: sigaction with a null new action only reads the current one.
+        unsafe {
+            let mut current: libc::sigaction = std::mem::zeroed();
+            libc::sigaction(libc::SIGINT, std::ptr::null(), &mut current) == 0
+                && current.sa_sigaction == on_sigint as extern "C" fn(libc::c_int) as usize
         }
     }
 

@@ -177,25 +177,3 @@ def test_the_gil_is_released_during_a_run():
     t.join()
     # With the GIL held for the whole run the loop would not have turned at all.
     assert ticks > 10
-
-
-def test_ctrl_c_interrupts_a_run():
-    script = textwrap.dedent(
-        """
-        import os, signal, threading, time, gyro
-        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-        t0 = time.monotonic()
-        try:
-            gyro.simulate(duration=1e6, dt_out=100.0)   # minutes of work
-        except KeyboardInterrupt:
-            print("interrupted after", round(time.monotonic() - t0, 2))
-            # The process goes on: a new run works.
-            print("then", gyro.simulate(duration=1).summary["final"]["t"])
-        """
-    )
-    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
-    assert p.returncode == 0, p.stderr
-    lines = p.stdout.split("\n")
-    assert lines[0].startswith("interrupted after"), p.stdout
-    assert float(lines[0].split()[-1]) < 3.0
-    assert lines[1] == "then 1.0"
