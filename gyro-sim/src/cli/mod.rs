@@ -245,13 +245,18 @@ pub fn provenance(
 /// [`Invocation`] to run it under (`command_line` is `argv`). Clap's errors as clap
 /// reports them.
 pub fn parse(argv: &[String]) -> Result<(Cli, Invocation), clap::Error> {
-    // Only the command asked for is built: building every command's flags costs more than
-    // a short run (the Python package parses once per call).
-    let command = match argv.get(1).and_then(|name| one_command(name)) {
-        Some(sub) => clap::Command::new("gyro-sim").subcommand(sub),
-        None => Cli::command(),
+    let matches = match argv.get(1).and_then(|name| one_command(name)) {
+        Some((name, augment)) => PARSERS.with(|parsers| {
+            let mut parsers = parsers.borrow_mut();
+            parsers
+                .entry(name)
+                .or_insert_with(|| {
+                    clap::Command::new("gyro-sim").subcommand(augment(clap::Command::new(name)))
+                })
+                .try_get_matches_from_mut(argv)
+        })?,
+        None => Cli::command().try_get_matches_from(argv)?,
     };
-    let matches = command.try_get_matches_from(argv)?;
     let cli = Cli::from_arg_matches(&matches)?;
     let inv = Invocation {
         explicit: explicit_ids(&matches),
@@ -260,17 +265,70 @@ pub fn parse(argv: &[String]) -> Result<(Cli, Invocation), clap::Error> {
     Ok((cli, inv))
 }
 
-/// The clap command of the run or study `name` alone, as [`Cli`] has it.
-fn one_command(name: &str) -> Option<clap::Command> {
+thread_local! {
+    /// The parser of each run or study, built on its first use in the thread: building a
+    /// command's flags costs more than a short run, and the Python package parses once
+    /// per call. Only the command asked for is built.
+    static PARSERS: std::cell::RefCell<std::collections::HashMap<&'static str, clap::Command>> =
+        std::cell::RefCell::default();
+}
+
+/// The name and flags of the run or study `name` alone, as [`Cli`] has them.
+fn one_command(name: &str) -> Option<(&'static str, fn(clap::Command) -> clap::Command)> {
     use clap::Args;
     // Matched to a `'static` name: clap takes owned names only with its `string` feature.
-    let (name, augment): (&'static str, fn(clap::Command) -> clap::Command) = match name {
+    Some(match name {
         "simulate" => ("simulate", simulate::SimulateArgs::augment_args),
         "regime" => ("regime", regime::RegimeArgs::augment_args),
         "sweep-pto" => ("sweep-pto", sweep_pto::SweepPtoArgs::augment_args),
         "chirp-map" => ("chirp-map", chirp_map::ChirpMapArgs::augment_args),
         "power-map" => ("power-map", power_map::PowerMapArgs::augment_args),
         _ => return None,
-    };
-    Some(augment(clap::Command::new(name)))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn argv(args: &[&str]) -> Vec<String> {
+        std::iter::once("gyro-sim")
+            .chain(args.iter().copied())
+            .map(str::to_owned)
+            .collect()
+    }
+
+    /// The thread's parser is reused: a call sees its own flags only, not a previous
+    /// call's values or given flags, and its errors are its own.
+    #[test]
+    fn a_reused_parser_keeps_nothing_of_the_call_before() {
+        let (cli, inv) = parse(&argv(&["simulate", "--pitch-deg=12", "--duration=3"])).unwrap();
+        let Command::Simulate(a) = cli.command else {
+            panic!("not simulate")
+        };
+        assert_eq!(a.duration.text, "3");
+        assert!(inv.explicit.iter().any(|id| id == "pitch_deg"));
+
+        let (cli, inv) = parse(&argv(&["simulate", "--roll-deg=2"])).unwrap();
+        let Command::Simulate(b) = cli.command else {
+            panic!("not simulate")
+        };
+        assert_eq!(b.duration.text, "140");
+        assert!(inv.explicit.iter().any(|id| id == "roll_deg"));
+        assert!(!inv.explicit.iter().any(|id| id == "pitch_deg"));
+        // The same as a parser built afresh for this call.
+        let fresh = Cli::command()
+            .try_get_matches_from(argv(&["simulate", "--roll-deg=2"]))
+            .unwrap();
+        assert_eq!(inv.explicit, explicit_ids(&fresh));
+        assert_eq!(
+            inv.command_line.as_deref(),
+            Some(&argv(&["simulate", "--roll-deg=2"])[..])
+        );
+
+        let e = parse(&argv(&["simulate", "--no-such-flag"])).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::UnknownArgument);
+        let (cli, _) = parse(&argv(&["simulate"])).unwrap();
+        assert!(matches!(cli.command, Command::Simulate(_)));
+    }
 }
