@@ -1,5 +1,6 @@
 """What the tests of the Python package share: the gyro-sim binary they compare with."""
 
+import importlib
 import json
 import os
 import subprocess
@@ -53,3 +54,11 @@ def without_run_details(d: dict) -> dict:
 
 def spec_file(name: str) -> Path:
     return ROOT / "model-spec" / "specs" / name
+
+
+def optional(module: str):
+    """An optional package the tests use (pandas, xarray, distributed): skipped where it
+    is not installed, but required in CI (CI set), where .ci/run installs it."""
+    if os.environ.get("CI"):
+        return importlib.import_module(module)
+    return pytest.importorskip(module)

@@ -6,7 +6,7 @@ import json
 import pytest
 
 import gyro
-from conftest import spec_file, without_run_details
+from conftest import optional, spec_file, without_run_details
 
 MAP = dict(periods="4:6:1", amplitudes_deg="6:8:2", ramp_periods=60)
 MAP_FLAGS = ["--periods", "4:6:1", "--amplitudes-deg", "6:8:2", "--ramp-periods", "60"]
@@ -56,7 +56,7 @@ def test_a_case_of_a_changed_spec_is_refused(tmp_path):
 
 
 def test_a_dask_local_cluster_runs_a_power_map_as_the_cli(cli_json):
-    distributed = pytest.importorskip("distributed")
+    distributed = optional("distributed")
     import gyro.dask
 
     cases = gyro.cases("power-map", **MAP)
@@ -72,7 +72,7 @@ def test_a_dask_local_cluster_runs_a_power_map_as_the_cli(cli_json):
 
 
 def test_a_dask_run_of_a_tree_spec_coordinate(tmp_path, cli_json):
-    distributed = pytest.importorskip("distributed")
+    distributed = optional("distributed")
     import gyro.dask
 
     path = spec_file("twin-gyro.toml")
@@ -83,3 +83,57 @@ def test_a_dask_run_of_a_tree_spec_coordinate(tmp_path, cli_json):
             merged = gyro.dask.run_cases(client, cases, batch_size=1)
     theirs = cli_json("power-map", "--spec", path, "--periods", "5", "--amplitudes-deg", "6,8", "--ramp-periods", "60", "--coordinate", "gimbal_b")
     assert without_run_details(merged) == without_run_details(theirs)
+
+
+def test_a_dask_worker_killed_mid_task_is_replaced_and_the_result_is_the_serial_one():
+    distributed = optional("distributed")
+    import os
+    import signal
+    import threading
+    import time
+
+    import gyro.dask
+
+    # Two tasks of 25 cases each (a second or more per task), one on each worker.
+    cases = gyro.cases("power-map", periods="3:15:0.5", amplitudes_deg="6,10", ramp_periods=400)
+    serial = gyro.merge(gyro.run_cases(cases))
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            before = set(client.scheduler_info()["workers"])
+            pids = client.run(os.getpid)
+            killed = []
+
+            def kill_a_busy_worker():
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline:
+                    busy = [w for w, tasks in client.processing().items() if tasks]
+                    if len(busy) == 2:
+                        time.sleep(0.2)
+                        os.kill(pids[busy[0]], signal.SIGKILL)  # as a node failure would
+                        killed.append(busy[0])
+                        return
+                    time.sleep(0.02)
+
+            killer = threading.Thread(target=kill_a_busy_worker)
+            killer.start()
+            merged = gyro.dask.run_cases(client, cases, batch_size=25)
+            killer.join()
+            client.wait_for_workers(2, timeout=60)
+            after = set(client.scheduler_info()["workers"])
+    assert killed and killed[0] not in after and after != before
+    assert merged["points"] == serial["points"]
+    assert without_run_details(merged) == without_run_details(serial)
+
+
+def test_a_failing_case_on_dask_raises_its_error(tmp_path):
+    distributed = optional("distributed")
+    import gyro.dask
+
+    path = tmp_path / "mine.toml"
+    path.write_text(spec_file("horizontal-flywheel.toml").read_text())
+    cases = gyro.cases("power-map", gyro.Spec.load(path), periods="5", amplitudes_deg="8", ramp_periods=60)
+    path.write_text(path.read_text().replace("7439.0", "7440.0"))
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            with pytest.raises(ValueError, match="has changed since the case was written"):
+                gyro.dask.run_cases(client, cases)

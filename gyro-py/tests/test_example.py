@@ -3,10 +3,11 @@
 import subprocess
 import sys
 
-from conftest import ROOT
+from conftest import ROOT, optional
 
 
 def test_the_notebook_example_runs():
+    optional("pandas"), optional("xarray"), optional("distributed")
     p = subprocess.run(
         [sys.executable, str(ROOT / "docs" / "python-example.py")],
         capture_output=True, text=True, timeout=300, cwd=ROOT,
@@ -24,6 +25,7 @@ def readme_python_block() -> str:
 
 
 def test_the_readme_example_runs():
+    optional("pandas"), optional("xarray")
     block = readme_python_block()
     assert len(block.strip().splitlines()) == 6
     p = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True, timeout=300, cwd=ROOT)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import gyro
-from conftest import spec_file, without_run_details
+from conftest import optional, spec_file, without_run_details
 
 
 def read_csv(path):
@@ -82,7 +82,7 @@ def test_a_spec_of_several_coordinates_has_its_extra_columns(cli, cli_json, tmp_
 
 
 def test_to_pandas_is_what_read_csv_makes_of_the_csv(cli, tmp_path):
-    pandas = pytest.importorskip("pandas")
+    pandas = optional("pandas")
     out = tmp_path / "run.csv"
     cli("simulate", "--duration", "5", "--out", out)
     df = gyro.simulate(duration=5).to_pandas()

@@ -3,7 +3,7 @@
 import pytest
 
 import gyro
-from conftest import spec_file, without_run_details
+from conftest import optional, spec_file, without_run_details
 
 
 STUDIES = [
@@ -52,7 +52,7 @@ def test_bad_study_keywords_name_the_keyword():
 
 
 def test_the_maps_as_xarray():
-    xarray = pytest.importorskip("xarray")
+    xarray = optional("xarray")
     pm = gyro.power_map(periods=[4, 5, 6], amplitudes_deg=[6, 8], ramp_periods=60)
     ds = pm.to_xarray()
     assert isinstance(ds, xarray.Dataset)

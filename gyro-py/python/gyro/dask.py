@@ -2,10 +2,10 @@
 
 Any ``distributed.Client`` works — a ``LocalCluster``, dask-jobqueue's ``SLURMCluster``
 or ``PBSCluster``, a Kubernetes cluster: the cases go to the workers in batches (each
-batch one task, run in parallel on the worker's cores), failed tasks are retried by
-Dask, and the results are merged into the study's ``--json`` output, the same dict as
-the serial run's (``gyro.power_map(...)``, ``gyro-sim power-map --json``). The workers
-need ``gyro`` installed, not the spec files: the text of every spec the cases name
+batch one task, run in parallel on the worker's cores), a task whose worker dies runs
+again on another, and the results are merged into the study's ``--json`` output, the
+same dict as the serial run's (``gyro.power_map(...)``, ``gyro-sim power-map --json``).
+The workers need ``gyro`` installed, not the spec files: the text of every spec the cases name
 travels with the tasks, and each case checks it against the SHA-256 it was written with.
 
 >>> from distributed import Client, LocalCluster
@@ -19,16 +19,30 @@ travels with the tasks, and each case checks it against the SHA-256 it was writt
 from __future__ import annotations
 
 import json as _json
-from typing import Any, Dict, Iterable, List, Mapping, Optional
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
-from . import StudyResult, _gyro, _spec_texts, merge
+from . import RunError, StudyResult, _gyro, _spec_texts, merge
 
 __all__ = ["run_cases"]
 
 
-def _run_batch(lines: List[str], specs: Dict[str, str]) -> List[str]:
-    """One task: the result lines of a batch of case lines (on a worker)."""
-    return _gyro.run_case_lines(lines, specs)
+def _run_batch(lines: List[str], specs: Dict[str, str]) -> Union[List[str], Dict[str, str]]:
+    """One task: the result lines of a batch of case lines (on a worker). A case's own
+    failure (a run that failed, a refused case) is returned, not raised: it would fail
+    the same way again, so Dask's retries are kept for failures of the worker."""
+    try:
+        return _gyro.run_case_lines(lines, specs)
+    except RunError as e:
+        return {"error": "RunError", "message": str(e)}
+    except ValueError as e:
+        return {"error": "ValueError", "message": str(e)}
+
+
+def _lines(batch: Union[List[str], Dict[str, str]]) -> List[str]:
+    """A task's result lines, or its case's failure raised here."""
+    if isinstance(batch, dict):
+        raise (RunError if batch["error"] == "RunError" else ValueError)(batch["message"])
+    return batch
 
 
 def run_cases(
@@ -41,8 +55,13 @@ def run_cases(
 ) -> StudyResult:
     """Runs ``cases`` (from :func:`gyro.cases`) on the workers of ``client`` in batches of
     ``batch_size`` and returns the merged result: the dict the study's ``--json`` prints
-    (``PowerMap``, ``ChirpMap`` or ``SweepPto``, with ``to_xarray()``). A task whose
-    worker dies is retried up to ``retries`` times; a case that fails raises its error.
+    (``PowerMap``, ``ChirpMap`` or ``SweepPto``, with ``to_xarray()``).
+
+    A task whose worker dies (a node lost, a job killed) is run again on another worker
+    by the scheduler (``distributed.scheduler.allowed-failures``, 3 by default); a task
+    that raised (on the worker, not in gyro: out of memory, a broken install) is run
+    again up to ``retries`` times. A case that fails raises its error here
+    (:class:`gyro.RunError`, ``ValueError``) at once: it would fail again.
     """
     if not isinstance(batch_size, int) or isinstance(batch_size, bool) or batch_size < 1:
         raise ValueError(f"batch_size: expected a positive integer, found {batch_size!r}")
@@ -55,5 +74,5 @@ def run_cases(
     # Scattered once, not pickled into every task.
     specs_future = client.scatter([specs], broadcast=True)[0] if specs else specs
     futures = client.map(_run_batch, batches, specs=specs_future, retries=retries, pure=False)
-    results = [_json.loads(r) for batch in client.gather(futures) for r in batch]
+    results = [_json.loads(r) for batch in client.gather(futures) for r in _lines(batch)]
     return merge(results, study)
