@@ -3,6 +3,7 @@
 # (docs/cli.md §11). Write the cases, submit, merge:
 #
 #   gyro-sim cases power-map --periods 3:15:0.25 --amplitudes-deg 2:20:0.5 > cases.jsonl
+#   mkdir -p logs results     # Slurm opens --output's file before the script runs
 #   sbatch --array=0-31 docs/cluster/power-map.sbatch
 #   gyro-sim merge results/*.jsonl --as power-map --json > power-map.json
 #
