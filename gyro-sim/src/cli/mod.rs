@@ -273,8 +273,11 @@ thread_local! {
         std::cell::RefCell::default();
 }
 
+/// Adds a command's flags to a clap command (`Args::augment_args`).
+type AddFlags = fn(clap::Command) -> clap::Command;
+
 /// The name and flags of the run or study `name` alone, as [`Cli`] has them.
-fn one_command(name: &str) -> Option<(&'static str, fn(clap::Command) -> clap::Command)> {
+fn one_command(name: &str) -> Option<(&'static str, AddFlags)> {
     use clap::Args;
     // Matched to a `'static` name: clap takes owned names only with its `string` feature.
     Some(match name {
