@@ -123,15 +123,16 @@ def build_ours() -> tuple[Path | None, dict]:
 
 
 def derive_ours(runs: int = 3) -> dict:
-    """`cargo xtask gen --check` in release, `runs` times: the median of what it prints as
-    "derived in … ms" (route 1, all models, both flavours) and the full model's op count."""
+    """`cargo xtask gen --check` in release, `runs` times: the median of the time it prints
+    for the default spec (derived, emitted and compared: all 4 models, both flavours) and
+    the full model's op count."""
     times = []
     out: dict = {}
     for i in range(runs):
         r = step(f"derive-ours-{i}", ["cargo", "run", "--release", "--quiet", "-p", "xtask",
                                       "--", "gen", "--check"], 3600, cwd=REPO)
         out["status"] = r["status"]
-        m = re.search(r"derived in ([0-9.]+) ms", r["stdout"])
+        m = re.search(r"horizontal-flywheel\.toml →.*?\n\s+in ([0-9.]+) ms", r["stdout"], re.S)
         if m:
             times.append(float(m.group(1)) / 1e3)
         m = re.search(r"full\s+specialised\s+(\d+) ops \(([^)]*)\)", r["stdout"])
@@ -144,14 +145,16 @@ def derive_ours(runs: int = 3) -> dict:
     return out
 
 
-def run_ours(exe: Path, duration: float, runs: int) -> dict:
+def run_ours(exe: Path, duration: float, runs: int, c_pto: float = 0.0) -> dict:
     res = {"runs": []}
+    tag = "" if c_pto == 0.0 else f"-c{c_pto:g}"
     for i in range(runs):
-        csv_path = BUILD / f"ours_{i}.csv"
+        csv_path = BUILD / f"ours{tag}_{i}.csv"
         cmd = [str(exe), "simulate", "--chirp", "up", "--period-range", "3:15",
                "--pitch-deg", "8", "--duration", repr(duration), "--rtol", "1e-9",
-               "--atol", "1e-9", "--dt-out", repr(DT_OUT), "--out", str(csv_path), "--json"]
-        r = step(f"ours-{i}", cmd, 900, cwd=REPO)
+               "--atol", "1e-9", "--dt-out", repr(DT_OUT), "--out", str(csv_path), "--json",
+               "--c-pto", repr(c_pto)]
+        r = step(f"ours{tag}-{i}", cmd, 900, cwd=REPO)
         js = last_json(r["stdout"]) if r["rc"] == 0 else None
         if js is None:
             res["error"] = r["status"] + ": " + (r["stderr"].strip().splitlines() or [""])[-1]
@@ -169,6 +172,28 @@ def run_ours(exe: Path, duration: float, runs: int) -> dict:
     return res
 
 
+def run_ours_chirp_map(exe: Path, duration: float, runs: int) -> dict:
+    """Figs. 10–11's workload on one thread: 13 up-chirps 4°–16° with their analysis,
+    timed as the process (chirp-map's JSON has no wall time of its own)."""
+    cmd = [str(exe), "chirp-map", "--amplitudes-deg", "4:16:1", "--direction", "up",
+           "--duration", repr(duration), "--rtol", "1e-9", "--atol", "1e-9", "--json", "-q"]
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    walls = []
+    for i in range(runs):
+        LOGS.mkdir(parents=True, exist_ok=True)
+        la = load()
+        print(f"== ours-chirp-map-{i} (load average {la}; one thread)", flush=True)
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=1800, env=env)
+        wall = time.perf_counter() - t0
+        (LOGS / f"ours-chirp-map-{i}.err").write_text(p.stderr)
+        print(f"   exit {p.returncode} in {wall:.1f} s", flush=True)
+        if p.returncode != 0:
+            return {"error": f"exit {p.returncode}"}
+        walls.append(wall)
+    return {"process_s": statistics.median(walls), "process_s_all": walls}
+
+
 # ---------------------------------------------------------------------------------------
 # Table
 # ---------------------------------------------------------------------------------------
@@ -184,7 +209,8 @@ def fmt_s(x):
 def fmt_ratio(peer, ours):
     if peer is None or ours is None or ours == 0:
         return "n/a"
-    return f"{peer / ours:.1f}×"
+    r = peer / ours
+    return f"{r:.2f}×" if r < 1 else f"{r:.1f}×"
 
 
 def fmt_diff(d):
@@ -229,6 +255,9 @@ def main(argv=None) -> int:
             ours["sim"] = run_ours(exe, args.duration, args.ours_runs)
             if "error" in ours["sim"]:
                 print("   ours: " + ours["sim"]["error"], flush=True)
+            ours["sim_c4000"] = run_ours(exe, args.duration, args.ours_runs, 4000.0)
+            ours["sim_c4000"].pop("samples", None)
+            ours["chirp_map"] = run_ours_chirp_map(exe, args.duration, args.ours_runs)
     res["ours"] = {k: v for k, v in ours.items() if k != "sim"}
     res["ours"]["sim"] = {k: v for k, v in ours["sim"].items() if k != "samples"}
 
@@ -243,6 +272,12 @@ def main(argv=None) -> int:
                         "--samples", str(BUILD / "casadi_samples.csv")], 1800)
     res["casadi"] = last_json(r["stdout"]) or {"error": r["status"]}
     res["casadi"]["load_before"] = r["load_before"]
+
+    # heyoka: our generated model as its expressions; one chirp, then batch mode.
+    r = step("heyoka", [PY, "peer_heyoka.py", "--duration", dur,
+                        "--samples", str(BUILD / "heyoka_samples.csv")], 1800)
+    res["heyoka"] = last_json(r["stdout"]) or {"error": r["status"]}
+    res["heyoka"]["load_before"] = r["load_before"]
 
     # SciPy DOP853, C RHS then Python RHS.
     for kind, limit in (("c", 1800), ("python", 2400)):
@@ -262,9 +297,10 @@ def main(argv=None) -> int:
         "scipy_c": read_samples(BUILD / "scipy_c_samples.csv"),
         "scipy_python": read_samples(BUILD / "scipy_python_samples.csv"),
         "casadi": read_samples(BUILD / "casadi_samples.csv"),
+        "heyoka": read_samples(BUILD / "heyoka_samples.csv"),
     }
     acc = {}
-    for peer in ("scipy_c", "scipy_python", "casadi"):
+    for peer in ("scipy_c", "scipy_python", "casadi", "heyoka"):
         acc[peer] = {"vs_ours": max_abs_diff(samples[peer], samples["ours"]),
                      "vs_scipy_c": (max_abs_diff(samples[peer], samples["scipy_c"])
                                     if peer != "scipy_c" else None)}
@@ -273,6 +309,28 @@ def main(argv=None) -> int:
     (BUILD / "results.json").write_text(json.dumps(res, indent=1) + "\n")
     print_table(res, args)
     return 0
+
+
+def heyoka_rows(res: dict, dur: str) -> list[tuple]:
+    """heyoka against ours: one chirp at c_PTO 0 and 4,000 (integration only: our JSON's
+    wall_time_s, which includes writing the CSV, against propagate_until), and Figs. 10–11
+    (ours: the chirp-map process on one thread, with its analysis; heyoka: batch mode)."""
+    hy = res.get("heyoka", {})
+    cases = {c["c_pto"]: c for c in hy.get("single", {}).get("cases", [])}
+    rows = []
+    ours = res["ours"].get("sim", {})
+    for c, sim in ((0.0, ours), (4000.0, res["ours"].get("sim_c4000", {}))):
+        ow, pw = sim.get("wall_time_s"), cases.get(c, {}).get("wall_time_s")
+        rows.append((f"simulate {dur}, c_PTO {c:g}: heyoka Taylor (order "
+                     f"{hy.get('single', {}).get('order', '?')})", fmt_s(ow),
+                     fmt_s(pw) if pw is not None else hy.get("error", "n/a"),
+                     fmt_ratio(pw, ow), hy.get("load_before", "")))
+    cm = res["ours"].get("chirp_map", {}).get("process_s")
+    b = hy.get("batch", {})
+    rows.append((f"Figs. 10–11, 13 up-chirps, one thread: heyoka batch ({b.get('lanes', '?')} "
+                 "lanes)", f"{fmt_s(cm)} (chirp-map, with analysis)",
+                 fmt_s(b.get("wall_time_s")), fmt_ratio(b.get("wall_time_s"), cm), ""))
+    return rows
 
 
 def print_table(res: dict, args) -> None:
@@ -309,9 +367,10 @@ def print_table(res: dict, args) -> None:
         peer = fmt_s(w) if w is not None else p.get("error", "skipped")
         rows.append((f"simulate {dur}: {label}", ours_sim, peer, fmt_ratio(w, ow),
                      p.get("load_before", "")))
+    rows.extend(heyoka_rows(res, dur))
     od_s = od.get("derive_s")
     nd = len(od.get("derive_s_all", []))
-    ours_der = (f"{fmt_s(od_s)} (all 4 models × 2 flavours, median of {nd})"
+    ours_der = (f"{fmt_s(od_s)} (default spec: 4 models × 2 flavours, emitted, median of {nd})"
                 if od_s is not None else "n/a")
     rows.append(("derive, SymPy mechanics (unsimplified)", ours_der,
                  fmt_s(rm.get("derive_s")), fmt_ratio(rm.get("derive_s"), od_s),
@@ -350,7 +409,7 @@ def print_table(res: dict, args) -> None:
                      fmt_ratio(n, oref), ""))
     acc = res["accuracy"]
     for label, key in (("SciPy C RHS", "scipy_c"), ("SciPy Python RHS", "scipy_python"),
-                       ("CasADi CVODES", "casadi")):
+                       ("CasADi CVODES", "casadi"), ("heyoka Taylor", "heyoka")):
         a = acc.get(key, {})
         ref = "" if key == "scipy_c" else f" (vs SciPy C: {fmt_diff(a.get('vs_scipy_c'))})"
         rows.append((f"max |Δε̇| on 0..{CHECK_UNTIL:g} s, {label} vs ours", "—",
