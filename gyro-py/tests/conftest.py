@@ -57,7 +57,7 @@ def spec_file(name: str) -> Path:
 
 
 def optional(module: str):
-    """An optional package the tests use (pandas, xarray, distributed): skipped where it
+    """An optional package the tests use (pandas, xarray, distributed, mypy): skipped where it
     is not installed, but required in CI (CI set), where .ci/run installs it."""
     if os.environ.get("CI"):
         return importlib.import_module(module)

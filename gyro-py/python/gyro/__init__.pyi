@@ -1,10 +1,30 @@
 """Type stubs of the Python package gyro (see the docstrings in __init__.py)."""
 
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Spec",
+    "SpecError",
+    "RunError",
+    "Run",
+    "StudyResult",
+    "PowerMap",
+    "ChirpMap",
+    "SweepPto",
+    "simulate",
+    "regime",
+    "sweep_pto",
+    "chirp_map",
+    "power_map",
+    "cases",
+    "run_cases",
+    "merge",
+    "__version__",
+]
 
 __version__: str
 
@@ -24,6 +44,7 @@ class SpecError(ValueError):
 class RunError(RuntimeError):
     """A run that failed (exit status 1 of the command line)."""
 
+@final
 class Spec:
     """A spec, read and validated."""
 
@@ -57,6 +78,7 @@ class Run:
     pitch: npt.NDArray[np.float64]
     yaw: npt.NDArray[np.float64]
     c_pto: npt.NDArray[np.float64]
+    def __init__(self, summary: Dict[str, Any], names: Sequence[str], arrays: Sequence[Any]) -> None: ...
     def __getattr__(self, name: str) -> npt.NDArray[np.float64]: ...
     def __getitem__(self, name: str) -> npt.NDArray[np.float64]: ...
     def __len__(self) -> int: ...

@@ -2,6 +2,8 @@ from typing import Any, Iterable, Mapping, Optional
 
 from . import StudyResult
 
+__all__ = ["run_cases"]
+
 def run_cases(
     client: Any,
     cases: Iterable[Mapping[str, Any]],
