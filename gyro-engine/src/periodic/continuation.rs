@@ -14,7 +14,11 @@
 //!   component τ_p;
 //! * **period doubling** (a multiplier through −1): `det(Φ + I) = Π (μ_i + 1)`;
 //! * **Neimark–Sacker** (a complex pair through the unit circle): `|μ| − 1` of the
-//!   complex pair, where one exists on both sides.
+//!   complex pair, where one exists on both sides;
+//! * **branch point** (a multiplier through +1 while the branch goes on in the same
+//!   direction: a pitchfork or transcritical bifurcation, where another branch of orbits
+//!   crosses this one): `det(Φ − I) = Π (μ_i − 1)`, when it changes sign and τ_p does
+//!   not (at a fold both change).
 //!
 //! Each is located by the Illinois variant of regula falsi on the arclength between the
 //! two points, re-solving the orbit at every trial, until the parameter is known to the
@@ -62,6 +66,9 @@ pub struct ContinuationOptions {
     /// The limits of p beyond which the branch is not followed (the range it may wander
     /// in after a fold turns it back), `[low, high]`.
     pub bounds: [f64; 2],
+    /// The branch stops once this many bifurcations are located on it (the first one
+    /// bounds the orbit it started from: where it loses stability or ceases to exist).
+    pub max_bifurcations: usize,
 }
 
 impl ContinuationOptions {
@@ -83,6 +90,7 @@ impl ContinuationOptions {
             locate_tol: 1e-7,
             fd_step: 1e-6,
             bounds: [lo - margin, hi + margin],
+            max_bifurcations: usize::MAX,
         }
     }
 }
@@ -107,15 +115,19 @@ pub enum BifurcationKind {
     PeriodDoubling,
     /// A complex pair through the unit circle: a torus is born.
     NeimarkSacker,
+    /// A multiplier through +1 without the branch turning: another branch crosses it
+    /// (pitchfork or transcritical).
+    BranchPoint,
 }
 
 impl BifurcationKind {
-    /// `fold`, `period-doubling`, `neimark-sacker`.
+    /// `fold`, `period-doubling`, `neimark-sacker`, `branch-point`.
     pub fn name(self) -> &'static str {
         match self {
             BifurcationKind::Fold => "fold",
             BifurcationKind::PeriodDoubling => "period-doubling",
             BifurcationKind::NeimarkSacker => "neimark-sacker",
+            BifurcationKind::BranchPoint => "branch-point",
         }
     }
 }
@@ -140,6 +152,21 @@ pub enum BranchEnd {
     StepTooSmall,
     /// The point limit.
     MaxPoints,
+    /// The limit on bifurcations ([`ContinuationOptions::max_bifurcations`]).
+    BifurcationLimit,
+}
+
+impl BranchEnd {
+    /// `reached`, `out-of-bounds`, `step-too-small`, `max-points`, `bifurcation-limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BranchEnd::Reached => "reached",
+            BranchEnd::OutOfBounds => "out-of-bounds",
+            BranchEnd::StepTooSmall => "step-too-small",
+            BranchEnd::MaxPoints => "max-points",
+            BranchEnd::BifurcationLimit => "bifurcation-limit",
+        }
+    }
 }
 
 /// A continued branch.
@@ -278,17 +305,23 @@ impl<F: Family<N>, const N: usize, const S: usize> Continuer<'_, F, N, S> {
     }
 }
 
-/// The test functions at a point: fold, period doubling, Neimark–Sacker (None where no
-/// complex pair).
-fn tests<const N: usize>(point: &BranchPoint<N>) -> [Option<f64>; 3] {
-    let m = &point.orbit.monodromy;
-    let mut plus = vec![0.0; N * N];
+/// `det(Φ + s I)` of the monodromy matrix Φ.
+fn shifted_determinant<const N: usize>(m: &[[f64; N]; N], s: f64) -> f64 {
+    let mut a = vec![0.0; N * N];
     for i in 0..N {
         for j in 0..N {
-            plus[i * N + j] = m[i][j] + if i == j { 1.0 } else { 0.0 };
+            a[i * N + j] = m[i][j] + if i == j { s } else { 0.0 };
         }
     }
-    let pd = linalg::determinant(&plus, N);
+    linalg::determinant(&a, N)
+}
+
+/// The test functions at a point: fold, period doubling, Neimark–Sacker (None where no
+/// complex pair), branch point.
+fn tests<const N: usize>(point: &BranchPoint<N>) -> [Option<f64>; 4] {
+    let m = &point.orbit.monodromy;
+    let pd = shifted_determinant(m, 1.0);
+    let bp = shifted_determinant(m, -1.0);
     let ns = point
         .orbit
         .multipliers
@@ -298,14 +331,32 @@ fn tests<const N: usize>(point: &BranchPoint<N>) -> [Option<f64>; 3] {
         .fold(None, |acc: Option<f64>, v| {
             Some(acc.map_or(v, |a| a.max(v)))
         });
-    [Some(point.tangent[N]), Some(pd), ns]
+    [Some(point.tangent[N]), Some(pd), ns, Some(bp)]
 }
 
-const KINDS: [BifurcationKind; 3] = [
+const KINDS: [BifurcationKind; 4] = [
     BifurcationKind::Fold,
     BifurcationKind::PeriodDoubling,
     BifurcationKind::NeimarkSacker,
+    BifurcationKind::BranchPoint,
 ];
+
+/// Which test functions changed sign between two consecutive points: a change of
+/// `det(Φ − I)` is a branch point only where the branch did not turn (at a fold both
+/// change), and a Neimark–Sacker point only where both sides have a complex pair clear
+/// of the real axis.
+fn crossings(before: &[Option<f64>; 4], after: &[Option<f64>; 4]) -> Vec<BifurcationKind> {
+    let changed = |k: usize| match (before[k], after[k]) {
+        (Some(b), Some(a)) => {
+            b.signum() != a.signum() && (k != 2 || (a.abs() > 1e-9 && b.abs() > 1e-9))
+        }
+        _ => false,
+    };
+    (0..KINDS.len())
+        .filter(|&k| changed(k) && !(k == 3 && changed(0)))
+        .map(|k| KINDS[k])
+        .collect()
+}
 
 /// Continues the branch of `multiple`-fold orbits through `start` (an orbit of the family
 /// at `p0`) toward `opts.to`.
@@ -424,19 +475,14 @@ where
                 continue;
             }
         };
-        let before = tests(last);
-        let after = tests(&next);
-        for (k, (b, a)) in before.iter().zip(&after).enumerate() {
-            if let (Some(b), Some(a)) = (b, a)
-                && b.signum() != a.signum()
-                && (k != 2 || (a.abs() > 1e-9 && b.abs() > 1e-9))
-                && let Ok(point) = locate(c, last, KINDS[k])
-            {
-                bifurcations.push(Bifurcation {
-                    kind: KINDS[k],
-                    point,
-                });
+        for kind in crossings(&tests(last), &tests(&next)) {
+            if let Ok(point) = locate(c, last, kind) {
+                bifurcations.push(Bifurcation { kind, point });
             }
+        }
+        if bifurcations.len() >= opts.max_bifurcations {
+            points.push(next);
+            break BranchEnd::BifurcationLimit;
         }
         let crossed = (next.p - opts.to) * (last.p - opts.to) <= 0.0;
         let out = next.p < opts.bounds[0] || next.p > opts.bounds[1];
@@ -776,6 +822,98 @@ mod tests_duffing {
         assert!(
             (1.5..2.6).contains(&ratio),
             "first order in ε: ratio {ratio} ({errors:?})"
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests_pitchfork {
+    use super::*;
+    use crate::integrate::Options;
+
+    /// `x' = p x − x³`, `y' = −y + cos t`: the orbit x = 0, y = (cos t + sin t)/2 exists
+    /// for every p, and its multiplier along x is e^{2πp}, which passes +1 at p = 0 while
+    /// the branch goes straight on: a pitchfork, where the branches x = ±√p (for p > 0)
+    /// cross it.
+    struct Pitchfork;
+
+    struct PitchforkAt {
+        p: f64,
+    }
+
+    impl Variational<2> for PitchforkAt {
+        fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [self.p * y[0] - y[0].powi(3), -y[1] + t.cos()]
+        }
+        fn jacobian(&self, _t: f64, y: &[f64; 2]) -> [[f64; 2]; 2] {
+            [[self.p - 3.0 * y[0] * y[0], 0.0], [0.0, -1.0]]
+        }
+    }
+
+    impl Family<2> for Pitchfork {
+        type System = PitchforkAt;
+        fn at(&self, p: f64) -> Result<PitchforkAt, String> {
+            Ok(PitchforkAt { p })
+        }
+        fn shooting(&self, _p: f64, multiple: usize) -> Shooting<2> {
+            let mut s = Shooting::new(0.0, std::f64::consts::TAU * multiple as f64);
+            s.options = Options::with_tolerances(1e-12, 1e-12);
+            s
+        }
+    }
+
+    /// The branch point is found at p = 0 to 1e-7 and called a branch point, not a fold
+    /// (the branch does not turn), with its multiplier at +1; the orbit is stable before
+    /// and unstable after it.
+    #[test]
+    fn a_pitchfork_is_a_branch_point_at_its_exact_parameter() {
+        let (from, to) = (-0.4, 0.3);
+        let start = shoot::<_, 2, 7>(
+            &Pitchfork.at(from).unwrap(),
+            &Pitchfork.shooting(from, 1),
+            [0.0, 0.3],
+        )
+        .unwrap();
+        let opts = ContinuationOptions::new(from, to);
+        let branch = continue_branch::<_, 2, 7>(&Pitchfork, 1, start, from, &opts).unwrap();
+        assert_eq!(branch.end, BranchEnd::Reached);
+        let kinds: Vec<(BifurcationKind, f64)> = branch
+            .bifurcations
+            .iter()
+            .map(|b| (b.kind, b.point.p))
+            .collect();
+        assert_eq!(kinds.len(), 1, "{kinds:?}");
+        let b = &branch.bifurcations[0];
+        assert_eq!(b.kind, BifurcationKind::BranchPoint);
+        assert!(b.point.p.abs() < 1e-7, "{}", b.point.p);
+        let mu = multipliers_of(b);
+        assert!(
+            mu.iter().any(|m| (m[0] - 1.0).abs() < 1e-6 && m[1] == 0.0),
+            "{mu:?}"
+        );
+        assert!(branch.points[0].orbit.is_stable());
+        assert!(!branch.points.last().unwrap().orbit.is_stable());
+    }
+
+    #[test]
+    fn a_determinant_change_at_a_fold_is_the_fold_alone() {
+        let (s, t) = (Some(1.0), Some(-1.0));
+        let none = [s, s, None, s];
+        assert_eq!(crossings(&none, &none), vec![]);
+        assert_eq!(
+            crossings(&[s, s, None, s], &[t, s, None, t]),
+            vec![BifurcationKind::Fold]
+        );
+        assert_eq!(
+            crossings(&[s, s, None, s], &[s, s, None, t]),
+            vec![BifurcationKind::BranchPoint]
+        );
+        assert_eq!(
+            crossings(&[s, s, Some(-0.5), s], &[s, t, Some(0.5), s]),
+            vec![
+                BifurcationKind::PeriodDoubling,
+                BifurcationKind::NeimarkSacker
+            ]
         );
     }
 }

@@ -33,7 +33,7 @@ pub trait OneCoordinate: Sync {
 
     /// The one-coordinate equation of motion, when this is one: the Lyapunov exponent
     /// integrates its variational system with the generated Jacobian.
-    fn equation(&self) -> Option<&dyn EquationOfMotion> {
+    fn equation(&self) -> Option<&(dyn EquationOfMotion + Sync)> {
         None
     }
 }
@@ -52,7 +52,7 @@ impl OneCoordinate for Equations {
         run(self, excitation, cfg, observer)
     }
 
-    fn equation(&self) -> Option<&dyn EquationOfMotion> {
+    fn equation(&self) -> Option<&(dyn EquationOfMotion + Sync)> {
         Some(self)
     }
 }
@@ -232,7 +232,7 @@ impl OneCoordinate for StudyModel {
         }
     }
 
-    fn equation(&self) -> Option<&dyn EquationOfMotion> {
+    fn equation(&self) -> Option<&(dyn EquationOfMotion + Sync)> {
         match self {
             StudyModel::One(e) => Some(e),
             StudyModel::Tree(_) => None,

@@ -9,17 +9,34 @@
 //! undetermined), rotate alike, and the ranges of their ε̇_m overlap. An attractor's basin
 //! fraction is the share of the initial states that reach it.
 //!
+//! A periodic steady state may still be converging when its window is classified: near
+//! a period doubling (the 0.3 Hz period-4 orbit at 8° has λ ≈ −0.009 /s) the distance to
+//! the orbit shrinks by only e^{−3} over 100 periods, and two starts on the same orbit
+//! then differ by more than 0.5 %. With the full model of one gimbal and its Jacobian,
+//! each periodic steady state is therefore first converged onto its periodic orbit by
+//! shooting (Newton on the map of K forcing periods from the window's start, the
+//! monodromy matrix from the variational equations; `periodic::shoot`), and its ε̇_m cycle
+//! taken from that orbit. The orbit is kept only when Newton converges to a stable orbit
+//! whose cycle matches the simulated one within 5 % and has no shorter period (a period-4
+//! state near its doubling could otherwise converge onto the unstable period-2 orbit it
+//! doubled from, a fixed point of the same map); otherwise the simulated cycle stands. The
+//! orbit's Floquet multipliers are reported with the attractor.
+//!
 //! The census's initial states are a Halton sequence (bases 2 and 3) shifted by a random
 //! offset from the seed (a Cranley–Patterson rotation): evenly spread, so that fractions
 //! converge like 1/N rather than 1/√N, and reproducible. The basins are a regular grid.
 //! Every state is run independently and the results are grouped in input order, so the
 //! census does not depend on the thread count.
 
+use super::continuation::GyroAt;
 use super::regime::{RegimeOptions, SteadyState, lyapunov_at, steady_state};
 use super::{Progress, StudyError};
 use crate::analysis::{BranchCount, BranchCriterion};
 use crate::equations::Jacobian;
 use crate::excitation::Harmonic;
+use crate::integrate::Options;
+use crate::model::EquationOfMotion;
+use crate::periodic::{Complex, Shooting, flow, shoot};
 use crate::simulate::OneCoordinate;
 use serde::Serialize;
 
@@ -75,6 +92,10 @@ pub struct Attractor {
     pub eps_dot_strobe: Vec<f64>,
     /// The largest Lyapunov exponent, 1/s (the full model of one gimbal only).
     pub lyapunov_per_s: Option<f64>,
+    /// The Floquet multipliers `[re, im]` of its periodic orbit (of `branches` forcing
+    /// periods), by decreasing modulus, when it was converged by shooting (the full model
+    /// of one gimbal; `None` otherwise).
+    pub floquet_multipliers: Option<Vec<Complex>>,
     /// An initial state that reaches it, `[ε0, ε̇0]`.
     pub initial_state: [f64; 2],
 }
@@ -171,10 +192,12 @@ pub fn census<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Census, StudyError> {
     progress.begin(states.len() as u64);
-    let steady = super::par_cases(states, progress, |&y0| {
+    let outcomes = super::par_cases(states, progress, |&y0| {
         let opts = RegimeOptions { y0, ..*regime };
-        steady_state(model, excitation, c_pto, &opts)
+        converged_steady_state(model, jacobian, excitation, c_pto, &opts)
     })?;
+    let (steady, multipliers): (Vec<SteadyState>, Vec<Option<Vec<Complex>>>) =
+        outcomes.into_iter().unzip();
     let (labels, members) = group(&steady);
     let mut attractors = Vec::with_capacity(members.len());
     for m in &members {
@@ -185,13 +208,125 @@ pub fn census<R: OneCoordinate + ?Sized>(
             ..*regime
         };
         let lyapunov = lyapunov_at(model, jacobian, excitation, c_pto, &opts, s)?;
-        attractors.push(describe(s, m.len(), states.len(), lyapunov, states[first]));
+        let mut a = describe(s, m.len(), states.len(), lyapunov, states[first]);
+        a.floquet_multipliers = m.iter().find_map(|&i| multipliers[i].clone());
+        attractors.push(a);
     }
     Ok(Census {
         initial_states: states.to_vec(),
         labels,
         attractors,
     })
+}
+
+/// The steady state from `opts.y0` as the census sees it: a periodic one with the ε̇_m
+/// cycle of its orbit converged by shooting (when `model` is one gimbal's and `jacobian`
+/// is given, and the orbit is kept: see the module's documentation), and that orbit's
+/// Floquet multipliers.
+pub fn converged_steady_state<R: OneCoordinate + ?Sized>(
+    model: &R,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    opts: &RegimeOptions,
+) -> Result<(SteadyState, Option<Vec<Complex>>), StudyError> {
+    let mut s = steady_state(model, excitation, c_pto, opts)?;
+    let orbit = match (model.equation(), jacobian) {
+        (Some(eq), Some(j)) => converge(eq, j, excitation, c_pto, &s)?,
+        _ => None,
+    };
+    if let Some(o) = &orbit {
+        s.strobe.clone_from(&o.strobe);
+    }
+    Ok((s, orbit.map(|o| o.multipliers)))
+}
+
+impl Census {
+    /// The attractor that the steady state `s` is on (the census's grouping rule against
+    /// the attractor's cycle or range), if any.
+    pub fn find(&self, s: &SteadyState) -> Option<usize> {
+        self.attractors.iter().position(|a| a.is_reached_by(s))
+    }
+}
+
+impl Attractor {
+    /// Whether the steady state `s` is this attractor, by the rule that groups a census.
+    pub fn is_reached_by(&self, s: &SteadyState) -> bool {
+        if self.rotation_direction != direction(s) {
+            return false;
+        }
+        match (self.branches, s.summary.branches) {
+            (Some(n), BranchCount::Periodic(m)) => {
+                n == m && n <= s.strobe.len() && cyclic_match(&self.eps_dot_strobe, &s.strobe[..n])
+            }
+            (Some(_), _) | (None, BranchCount::Periodic(_)) => false,
+            (None, _) => {
+                let (lo, hi) = range(&s.strobe);
+                self.eps_dot_strobe[0] <= hi && lo <= self.eps_dot_strobe[1]
+            }
+        }
+    }
+}
+
+/// A periodic steady state's orbit, converged by shooting.
+struct ConvergedOrbit {
+    /// ε̇ at its K forcing periods from the window's start, rad/s.
+    strobe: Vec<f64>,
+    /// Its Floquet multipliers.
+    multipliers: Vec<Complex>,
+}
+
+/// The periodic orbit a periodic steady state `s` converges to (see the module's
+/// documentation); `None` when `s` is not periodic or the orbit is not kept.
+fn converge<M: EquationOfMotion + Sync + ?Sized>(
+    model: &M,
+    jacobian: &Jacobian,
+    excitation: &Harmonic,
+    c_pto: f64,
+    s: &SteadyState,
+) -> Result<Option<ConvergedOrbit>, StudyError> {
+    let BranchCount::Periodic(k) = s.summary.branches else {
+        return Ok(None);
+    };
+    if k > s.strobe.len() {
+        return Ok(None);
+    }
+    let sys = GyroAt {
+        model,
+        jacobian,
+        waves: excitation.clone(),
+        c_pto,
+    };
+    let period = excitation.period();
+    let t0 = s.window[0];
+    let opts = Options::with_tolerances(1e-11, 1e-11);
+    // The winding: turns of ε over K periods of the simulated state.
+    let end = flow::<_, 2, 7>(&sys, t0, &s.start_state, k as f64 * period, &opts)?;
+    let winding = ((end.y[0] - s.start_state[0]) / std::f64::consts::TAU).round();
+    let mut shooting = Shooting::new(t0, k as f64 * period);
+    shooting.shift = [std::f64::consts::TAU * winding, 0.0];
+    shooting.options = opts;
+    // Newton failing is an answer (keep the simulated cycle), not an error.
+    let Ok(orbit) = shoot::<_, 2, 7>(&sys, &shooting, s.start_state) else {
+        return Ok(None);
+    };
+    let mut y = orbit.y0;
+    let mut strobe = Vec::with_capacity(k);
+    for j in 0..k {
+        strobe.push(y[1]);
+        y = flow::<_, 2, 7>(&sys, t0 + j as f64 * period, &y, period, &opts)?.y;
+    }
+    let loose = BranchCriterion {
+        rel_tol: 0.05,
+        ..BranchCriterion::default()
+    };
+    let kept = orbit.is_stable()
+        && !has_shorter_period(&strobe)
+        && cyclic_match_with(&strobe, &s.strobe[..k], &loose);
+    Ok(kept.then_some(ConvergedOrbit {
+        strobe,
+        multipliers: orbit.multipliers,
+    }))
 }
 
 /// Groups steady states into attractors: the label of each (by decreasing group size, the
@@ -255,11 +390,29 @@ fn range(x: &[f64]) -> (f64, f64) {
 /// Whether `b` is `a` shifted cyclically, point by point within the branch test's rule
 /// `|x − y| ≤ r · max(|x|, f · max|p|)`.
 fn cyclic_match(a: &[f64], b: &[f64]) -> bool {
-    let c = BranchCriterion::default();
-    let scale = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
-    let close = |x: f64, y: f64| (x - y).abs() <= c.rel_tol * x.abs().max(c.floor * scale);
+    cyclic_match_with(a, b, &BranchCriterion::default())
+}
+
+/// [`cyclic_match`] with the rule's `r` and `f` of `c`.
+fn cyclic_match_with(a: &[f64], b: &[f64], c: &BranchCriterion) -> bool {
     let n = a.len();
-    (0..n).any(|s| (0..n).all(|i| close(a[i], b[(i + s) % n])))
+    let scale = max_abs(a).max(max_abs(b));
+    n == b.len() && (0..n).any(|s| (0..n).all(|i| close(a[i], b[(i + s) % n], scale, c)))
+}
+
+/// Whether the cycle `a` repeats after fewer than its length of points (within the rule).
+fn has_shorter_period(a: &[f64]) -> bool {
+    let (n, c, scale) = (a.len(), BranchCriterion::default(), max_abs(a));
+    (1..n).any(|d| n % d == 0 && (0..n).all(|i| close(a[i], a[(i + d) % n], scale, &c)))
+}
+
+fn max_abs(a: &[f64]) -> f64 {
+    a.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// `|x − y| ≤ r · max(|x|, f · scale)`.
+fn close(x: f64, y: f64, scale: f64, c: &BranchCriterion) -> bool {
+    (x - y).abs() <= c.rel_tol * x.abs().max(c.floor * scale)
 }
 
 fn describe(
@@ -293,6 +446,7 @@ fn describe(
         mean_power_w: w.mean_power_w,
         eps_dot_strobe,
         lyapunov_per_s: lyapunov,
+        floquet_multipliers: None,
         initial_state: y0,
     }
 }
@@ -369,6 +523,68 @@ mod tests {
                 assert_eq!(c.attractors[l].rotation_direction, want, "{y0:?}");
             }
         }
+    }
+
+    /// At 0.3 Hz, 8°, c_PTO = 0, two starts on the period-4 orbit near its period
+    /// doubling (λ ≈ −0.009 /s) are still converging after 100 periods: their simulated
+    /// ε̇_m cycles differ by 0.8 %, more than the 0.5 % rule, and a census of the windows
+    /// alone calls them two attractors. Converged by shooting, they are one: its cycle
+    /// within 1e-6, its multipliers inside the unit circle, the largest near
+    /// e^{λ·4T} = 0.89 (λ₁ over 200 periods agrees with it to 1e-3 /s).
+    #[test]
+    fn a_slowly_converging_orbit_is_one_attractor_once_shot() {
+        use crate::equations::{Equations, ModelKind};
+        let spec = model_spec::Spec::default_spec();
+        let model = Equations::new(&spec, "default", ModelKind::Full).unwrap();
+        let jac = Jacobian::new(&spec, "default").unwrap();
+        let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 1.0 / 0.3).unwrap();
+        let states = [
+            [-1.5185779787361506, 0.9225013156243929],
+            [-0.340480733639978, -0.18860979548671786],
+        ];
+        let opts = RegimeOptions::default();
+        let windows_only = census(&model, None, &waves, 0.0, &states, &opts, &()).unwrap();
+        assert_eq!(
+            windows_only.attractors.len(),
+            2,
+            "{:?}",
+            windows_only.attractors
+        );
+        assert!(
+            windows_only
+                .attractors
+                .iter()
+                .all(|a| a.branches == Some(4))
+        );
+        let shot = census(&model, Some(&jac), &waves, 0.0, &states, &opts, &()).unwrap();
+        assert_eq!(shot.attractors.len(), 1, "{:?}", shot.attractors);
+        let a = &shot.attractors[0];
+        assert_eq!((a.branches, a.samples, a.basin_fraction), (Some(4), 2, 1.0));
+        let mu = a.floquet_multipliers.as_ref().expect("converged");
+        let largest = mu[0][0].hypot(mu[0][1]);
+        assert!(largest < 1.0, "{mu:?}");
+        let lambda = largest.ln() / (4.0 * waves.period());
+        let benettin = a.lyapunov_per_s.unwrap();
+        assert!((lambda - benettin).abs() < 1e-3, "{lambda} vs {benettin}");
+        // Each start's converged steady state is found in the census, and the two
+        // converged cycles are one up to a shift, to 1e-6.
+        let cycles: Vec<Vec<f64>> = states
+            .iter()
+            .map(|&y0| {
+                let o = RegimeOptions { y0, ..opts };
+                let (s, _) = converged_steady_state(&model, Some(&jac), &waves, 0.0, &o).unwrap();
+                assert_eq!(shot.find(&s), Some(0));
+                s.strobe
+            })
+            .collect();
+        let tight = BranchCriterion {
+            rel_tol: 1e-6,
+            ..BranchCriterion::default()
+        };
+        assert!(
+            cyclic_match_with(&cycles[0], &cycles[1], &tight),
+            "{cycles:?}"
+        );
     }
 
     #[test]

@@ -17,8 +17,8 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{
-    Bifurcation, Branch, BranchEnd, BranchPoint, Complex, ContinuationOptions, Family, Orbit,
-    Shooting, ShootingError, Variational, continue_branch, flow, shoot, switch_at_period_doubling,
+    Bifurcation, Branch, BranchPoint, Complex, ContinuationOptions, Family, Orbit, Shooting,
+    ShootingError, Variational, continue_branch, flow, shoot, switch_at_period_doubling,
 };
 use serde::Serialize;
 
@@ -34,6 +34,9 @@ pub enum Parameter {
 }
 
 impl Parameter {
+    /// Every parameter.
+    pub const ALL: [Parameter; 3] = [Parameter::CPto, Parameter::Period, Parameter::PitchDeg];
+
     /// `c-pto`, `period`, `pitch-deg` (the CLI's names).
     pub fn name(self) -> &'static str {
         match self {
@@ -41,6 +44,32 @@ impl Parameter {
             Parameter::Period => "period",
             Parameter::PitchDeg => "pitch-deg",
         }
+    }
+
+    /// One line on what it is, with its unit.
+    pub fn about(self) -> &'static str {
+        match self {
+            Parameter::CPto => "the PTO damping c_PTO, N m s/rad",
+            Parameter::Period => "the forcing period T, s",
+            Parameter::PitchDeg => "the pitch amplitude θ_a, degrees",
+        }
+    }
+}
+
+impl std::str::FromStr for Parameter {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Parameter::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("expected c-pto, period or pitch-deg, found {s}"))
+    }
+}
+
+impl std::fmt::Display for Parameter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -106,15 +135,16 @@ impl ContinuationSettings {
     }
 }
 
-/// The gyro in one harmonic case, with its Jacobian: a [`Variational`] system.
-struct GyroAt<'a> {
-    model: &'a Equations,
-    jacobian: &'a Jacobian,
-    waves: Harmonic,
-    c_pto: f64,
+/// The gyro in one harmonic case, with its Jacobian: a [`Variational`] system (also what
+/// the attractor census shoots its periodic steady states with).
+pub(crate) struct GyroAt<'a, M: ?Sized> {
+    pub model: &'a M,
+    pub jacobian: &'a Jacobian,
+    pub waves: Harmonic,
+    pub c_pto: f64,
 }
 
-impl Variational<2> for GyroAt<'_> {
+impl<M: EquationOfMotion + Sync + ?Sized> Variational<2> for GyroAt<'_, M> {
     fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
         let m = self.waves.motion(t);
         [y[1], self.model.eps_ddot(y[0], y[1], &m, self.c_pto)]
@@ -147,9 +177,9 @@ impl GyroFamily<'_> {
 }
 
 impl<'a> Family<2> for GyroFamily<'a> {
-    type System = GyroAt<'a>;
+    type System = GyroAt<'a, Equations>;
 
-    fn at(&self, p: f64) -> Result<GyroAt<'a>, String> {
+    fn at(&self, p: f64) -> Result<GyroAt<'a, Equations>, String> {
         let c = self.case.at(self.parameter, p);
         if !(c.c_pto.is_finite() && c.c_pto >= 0.0) {
             return Err(format!("c_PTO = {} is not a damping", c.c_pto));
@@ -196,7 +226,7 @@ pub struct OrbitPoint {
 /// A located bifurcation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BifurcationPoint {
-    /// `fold`, `period-doubling` or `neimark-sacker`.
+    /// `fold`, `period-doubling`, `neimark-sacker` or `branch-point`.
     pub kind: &'static str,
     /// The orbit there.
     #[serde(flatten)]
@@ -210,7 +240,8 @@ pub struct BranchReport {
     pub forcing_periods: usize,
     /// Turns of ε per orbit period (0 for an oscillation).
     pub winding: i64,
-    /// Why it ended: `reached`, `out-of-bounds`, `step-too-small`, `max-points`.
+    /// Why it ended: `reached`, `out-of-bounds`, `step-too-small`, `max-points`,
+    /// `bifurcation-limit`.
     pub end: &'static str,
     /// Its orbits, along the branch.
     pub points: Vec<OrbitPoint>,
@@ -244,23 +275,9 @@ pub fn continuation(
     case: &Case,
     settings: &ContinuationSettings,
 ) -> Result<ContinuationReport, StudyError> {
-    let options = Options::with_tolerances(settings.tol, settings.tol);
-    let (k, m, y0) = starting_orbit(model, case, settings)?;
-    let family = GyroFamily {
-        model,
-        jacobian,
-        case: *case,
-        parameter: settings.parameter,
-        forcing_periods: k,
-        winding: m,
-        options,
-    };
-    let p0 = settings.from;
-    let sys = family.at(p0).map_err(StudyError::Continuation)?;
-    let start = shoot::<_, 2, 7>(&sys, &family.shooting(p0, 1), y0)?;
-    let mut opts = ContinuationOptions::new(settings.from, settings.to);
-    opts.p_scale = settings.from.abs().max(settings.to.abs()).max(1.0);
-    let first = continue_branch::<_, 2, 7>(&family, 1, start, p0, &opts)?;
+    let (family, start) = start(model, jacobian, case, settings)?;
+    let opts = options(settings.from, settings.to);
+    let first = continue_branch::<_, 2, 7>(&family, 1, start, settings.from, &opts)?;
     let mut queue = vec![first];
     let mut done: Vec<Branch<2>> = Vec::new();
     while let Some(b) = queue.pop() {
@@ -287,6 +304,134 @@ pub fn continuation(
     Ok(ContinuationReport {
         parameter: settings.parameter.name(),
         branches,
+    })
+}
+
+/// The continuation's settings from `from` to `to`: [`ContinuationOptions::new`] with the
+/// parameter scaled by the larger end (at least 1).
+fn options(from: f64, to: f64) -> ContinuationOptions {
+    let mut opts = ContinuationOptions::new(from, to);
+    opts.p_scale = from.abs().max(to.abs()).max(1.0);
+    opts
+}
+
+/// The family of the starting simulation's orbit and that orbit, converged by shooting at
+/// `settings.from`.
+fn start<'a>(
+    model: &'a Equations,
+    jacobian: &'a Jacobian,
+    case: &Case,
+    settings: &ContinuationSettings,
+) -> Result<(GyroFamily<'a>, Orbit<2>), StudyError> {
+    let (k, m, y0) = starting_orbit(model, case, settings)?;
+    let family = GyroFamily {
+        model,
+        jacobian,
+        case: *case,
+        parameter: settings.parameter,
+        forcing_periods: k,
+        winding: m,
+        options: Options::with_tolerances(settings.tol, settings.tol),
+    };
+    let p0 = settings.from;
+    let sys = family.at(p0).map_err(StudyError::Continuation)?;
+    let orbit = shoot::<_, 2, 7>(&sys, &family.shooting(p0, 1), y0)?;
+    Ok((family, orbit))
+}
+
+/// A bifurcation met along an orbit's branch, and how far it is from the orbit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BoundingBifurcation {
+    /// `fold`, `period-doubling`, `neimark-sacker` or `branch-point`.
+    pub kind: &'static str,
+    /// The parameter there.
+    pub param: f64,
+    /// c_PTO there, N m s/rad.
+    pub c_pto: f64,
+    /// Its parameter less the orbit's (negative below it), in the parameter's unit.
+    pub margin: f64,
+    /// The margin over the orbit's parameter (`margin / |p|`; the margin itself at p = 0).
+    pub margin_relative: f64,
+    /// The Floquet multipliers there, `[re, im]`.
+    pub multipliers: Vec<Complex>,
+}
+
+/// The first bifurcation on each side of an orbit along its branch: where the orbit, as
+/// the parameter moves away, loses its stability or ceases to exist.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitBounds {
+    /// The orbit's parameter.
+    pub param: f64,
+    /// The orbit's period in forcing periods.
+    pub forcing_periods: usize,
+    /// Its winding (turns of ε per orbit period).
+    pub winding: i64,
+    /// Whether the orbit is stable.
+    pub stable: bool,
+    /// Its Floquet multipliers, `[re, im]`.
+    pub multipliers: Vec<Complex>,
+    /// The first bifurcation following the branch toward smaller values, within the range.
+    pub below: Option<BoundingBifurcation>,
+    /// The first toward larger values.
+    pub above: Option<BoundingBifurcation>,
+}
+
+impl OrbitBounds {
+    /// The nearer of the two (below on a tie).
+    pub fn nearest(&self) -> Option<&BoundingBifurcation> {
+        match (&self.below, &self.above) {
+            (Some(b), Some(a)) if a.margin.abs() < b.margin.abs() => Some(a),
+            (Some(b), _) => Some(b),
+            (None, a) => a.as_ref(),
+        }
+    }
+}
+
+/// The bifurcations bounding the orbit that the starting simulation of `settings` (at
+/// `settings.from`; `settings.to` is not used) reaches, searched for by continuation
+/// toward both ends of `range`:
+/// each way the branch is followed to its first bifurcation (past a fold it would go on
+/// along the unstable orbits, which the orbit at `from` does not meet).
+///
+/// # Errors
+/// As [`continuation`]'s: the starting simulation is not periodic, shooting fails.
+pub fn bounding_bifurcations(
+    model: &Equations,
+    jacobian: &Jacobian,
+    case: &Case,
+    settings: &ContinuationSettings,
+    range: (f64, f64),
+) -> Result<OrbitBounds, StudyError> {
+    let (family, orbit) = start(model, jacobian, case, settings)?;
+    let p0 = settings.from;
+    let first = |to: f64| -> Result<Option<BoundingBifurcation>, StudyError> {
+        if to == p0 {
+            return Ok(None);
+        }
+        let mut opts = options(p0, to);
+        opts.max_bifurcations = 1;
+        let b = continue_branch::<_, 2, 7>(&family, 1, orbit.clone(), p0, &opts)?;
+        Ok(b.bifurcations.first().map(|x| {
+            let margin = x.point.p - p0;
+            BoundingBifurcation {
+                kind: x.kind.name(),
+                param: x.point.p,
+                c_pto: family.case.at(family.parameter, x.point.p).c_pto,
+                margin,
+                margin_relative: if p0 == 0.0 { margin } else { margin / p0.abs() },
+                multipliers: x.point.orbit.multipliers.clone(),
+            }
+        }))
+    };
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    Ok(OrbitBounds {
+        param: p0,
+        forcing_periods: family.forcing_periods,
+        winding: family.winding,
+        stable: orbit.is_stable(),
+        multipliers: orbit.multipliers.clone(),
+        below: first(lo.min(p0))?,
+        above: first(hi.max(p0))?,
     })
 }
 
@@ -343,12 +488,7 @@ fn report(family: &GyroFamily<'_>, b: &Branch<2>) -> Result<BranchReport, StudyE
     Ok(BranchReport {
         forcing_periods: family.forcing_periods * b.multiple,
         winding: family.winding * b.multiple as i64,
-        end: match b.end {
-            BranchEnd::Reached => "reached",
-            BranchEnd::OutOfBounds => "out-of-bounds",
-            BranchEnd::StepTooSmall => "step-too-small",
-            BranchEnd::MaxPoints => "max-points",
-        },
+        end: b.end.name(),
         points: b.points.iter().map(point).collect::<Result<_, _>>()?,
         bifurcations: b
             .bifurcations
@@ -465,5 +605,33 @@ mod tests {
         );
         let after = b.points.last().unwrap();
         assert!(!after.stable && after.param < f.param, "{after:?}");
+    }
+
+    /// The best fixed c_PTO of the paper's sweep at T = 5 s, 8° (5,750, where the rotating
+    /// orbit gives 11.58 kW) is bounded above by that fold and below by a branch point:
+    /// the multiplier that reaches +1 at the fold passes +1 there too (rising as c_PTO
+    /// falls), but the branch goes straight on into unstable rotations. The paper's
+    /// ramp finds rotation from c_PTO ≈ 3,360 (figures/README.md, Fig. 13).
+    #[test]
+    fn the_optimum_at_five_seconds_lies_between_a_branch_point_and_the_fold() {
+        let (model, jac) = gyro();
+        let case = Case {
+            amplitude_deg: [0.0, 8.0, 0.0],
+            period: 5.0,
+            c_pto: 5750.0,
+        };
+        let settings = ContinuationSettings::new(Parameter::CPto, 5750.0, 5750.0);
+        let b = bounding_bifurcations(&model, &jac, &case, &settings, (0.0, 20000.0)).unwrap();
+        assert!(b.stable && b.winding != 0, "{b:?}");
+        let above = b.above.as_ref().expect("a bifurcation above");
+        assert_eq!(above.kind, "fold");
+        assert!((above.param - 5890.05).abs() < 0.1, "{above:?}");
+        assert!((above.margin - (above.param - 5750.0)).abs() < 1e-9);
+        assert!((above.margin_relative - above.margin / 5750.0).abs() < 1e-12);
+        let below = b.below.as_ref().expect("a bifurcation below");
+        assert_eq!(below.kind, "branch-point", "{below:?}");
+        assert!((2880.0..3285.0).contains(&below.param), "{below:?}");
+        assert!((below.multipliers[0][0] - 1.0).abs() < 1e-6, "{below:?}");
+        assert_eq!(b.nearest(), Some(above));
     }
 }
