@@ -4,9 +4,9 @@
 use super::expr::emit_body;
 use super::program::{bound_roots, statements, value};
 use super::tree::{Reading, arguments, constants_type, flavour_words, lit};
+use crate::ModelKind;
 use crate::expr::eval::topological;
 use crate::expr::{ExprId, Pool};
-use crate::ModelKind;
 use crate::mechanics::Flavour;
 use crate::mechanics::tree::TreeSystem;
 use crate::models::tree::{TreeDerivation, TreeModels};
