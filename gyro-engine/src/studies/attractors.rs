@@ -19,8 +19,9 @@
 //! taken from that orbit. The orbit is kept only when Newton converges to a stable orbit
 //! whose cycle matches the simulated one within 5 % and has no shorter period (a period-4
 //! state near its doubling could otherwise converge onto the unstable period-2 orbit it
-//! doubled from, a fixed point of the same map); otherwise the simulated cycle stands. The
-//! orbit's Floquet multipliers are reported with the attractor.
+//! doubled from, a fixed point of the same map); otherwise the state is simulated 100
+//! periods further and shot again, up to three times, before the simulated cycle stands.
+//! The orbit's Floquet multipliers are reported with the attractor.
 //!
 //! The census's initial states are a Halton sequence (bases 2 and 3) shifted by a random
 //! offset from the seed (a Cranley–Patterson rotation): evenly spread, so that fractions
@@ -37,7 +38,8 @@ use crate::excitation::Harmonic;
 use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{Complex, Shooting, flow, shoot};
-use crate::simulate::OneCoordinate;
+use crate::pto::PtoLaw;
+use crate::simulate::{Integrator, OneCoordinate, RunConfig};
 use serde::Serialize;
 
 /// Settings of a census.
@@ -250,6 +252,21 @@ impl Census {
 }
 
 impl Attractor {
+    /// The attractor in words: `period 2, oscillation`, `period 1, rotation (negative)`,
+    /// `chaotic, oscillation`, `undetermined, rotation (positive)`.
+    pub fn words(&self) -> String {
+        let kind = match self.branches {
+            Some(n) => format!("period {n}"),
+            None => self.classification.to_owned(),
+        };
+        let motion = if self.rotation {
+            format!("rotation ({})", self.rotation_direction)
+        } else {
+            "oscillation".to_owned()
+        };
+        format!("{kind}, {motion}")
+    }
+
     /// Whether the steady state `s` is this attractor, by the rule that groups a census.
     pub fn is_reached_by(&self, s: &SteadyState) -> bool {
         if self.rotation_direction != direction(s) {
@@ -276,8 +293,17 @@ struct ConvergedOrbit {
     multipliers: Vec<Complex>,
 }
 
+/// Rounds of [`EXTRA_PERIODS`] more forcing periods of simulation after which shooting
+/// is tried again when its orbit is not kept (a state still far from a slowly attracting
+/// orbit, from which Newton finds the unstable orbit it bifurcated from).
+pub const EXTRA_ROUNDS: usize = 3;
+/// Forcing periods simulated in each of those rounds.
+pub const EXTRA_PERIODS: usize = 100;
+
 /// The periodic orbit a periodic steady state `s` converges to (see the module's
-/// documentation); `None` when `s` is not periodic or the orbit is not kept.
+/// documentation): shooting from the window's start, and if its orbit is not kept, from
+/// up to [`EXTRA_ROUNDS`] states [`EXTRA_PERIODS`] periods further on; `None` when `s` is
+/// not periodic or no orbit is kept.
 fn converge<M: EquationOfMotion + Sync + ?Sized>(
     model: &M,
     jacobian: &Jacobian,
@@ -297,32 +323,65 @@ fn converge<M: EquationOfMotion + Sync + ?Sized>(
         waves: excitation.clone(),
         c_pto,
     };
-    let period = excitation.period();
-    let t0 = s.window[0];
+    let (mut t, mut y) = (s.window[0], s.start_state);
+    for round in 0..=EXTRA_ROUNDS {
+        if round > 0 {
+            let extra = EXTRA_PERIODS as f64 * excitation.period();
+            let cfg = RunConfig {
+                t0: t,
+                t_end: t + extra,
+                y0: y,
+                pto: PtoLaw::Constant(c_pto),
+                integrator: Integrator::Dop853(Options::with_tolerances(1e-10, 1e-10)),
+            };
+            y = crate::simulate::run(model, excitation, &cfg, &mut ())?.y;
+            t += extra;
+        }
+        if let Some(o) = shoot_from(&sys, t, y, k)? {
+            return Ok(Some(o));
+        }
+    }
+    Ok(None)
+}
+
+/// The orbit of K forcing periods shot from the state `y` at the pitch maximum `t`, if
+/// kept: stable, of no shorter period, its ε̇_m cycle within 5 % of the simulated one
+/// from `y`.
+fn shoot_from<M: EquationOfMotion + Sync + ?Sized>(
+    sys: &GyroAt<'_, M>,
+    t: f64,
+    y: [f64; 2],
+    k: usize,
+) -> Result<Option<ConvergedOrbit>, StudyError> {
+    let period = sys.waves.period();
     let opts = Options::with_tolerances(1e-11, 1e-11);
-    // The winding: turns of ε over K periods of the simulated state.
-    let end = flow::<_, 2, 7>(&sys, t0, &s.start_state, k as f64 * period, &opts)?;
-    let winding = ((end.y[0] - s.start_state[0]) / std::f64::consts::TAU).round();
-    let mut shooting = Shooting::new(t0, k as f64 * period);
+    // ε̇ at each forcing period from `y`, one period's flow at a time.
+    let cycle = |mut y: [f64; 2]| -> Result<(Vec<f64>, [f64; 2]), StudyError> {
+        let mut strobe = Vec::with_capacity(k);
+        for j in 0..k {
+            strobe.push(y[1]);
+            y = flow::<_, 2, 7>(sys, t + j as f64 * period, &y, period, &opts)?.y;
+        }
+        Ok((strobe, y))
+    };
+    let (simulated, end) = cycle(y)?;
+    // The winding: turns of ε over the K periods.
+    let winding = ((end[0] - y[0]) / std::f64::consts::TAU).round();
+    let mut shooting = Shooting::new(t, k as f64 * period);
     shooting.shift = [std::f64::consts::TAU * winding, 0.0];
     shooting.options = opts;
     // Newton failing is an answer (keep the simulated cycle), not an error.
-    let Ok(orbit) = shoot::<_, 2, 7>(&sys, &shooting, s.start_state) else {
+    let Ok(orbit) = shoot::<_, 2, 7>(sys, &shooting, y) else {
         return Ok(None);
     };
-    let mut y = orbit.y0;
-    let mut strobe = Vec::with_capacity(k);
-    for j in 0..k {
-        strobe.push(y[1]);
-        y = flow::<_, 2, 7>(&sys, t0 + j as f64 * period, &y, period, &opts)?.y;
-    }
+    let (strobe, _) = cycle(orbit.y0)?;
     let loose = BranchCriterion {
         rel_tol: 0.05,
         ..BranchCriterion::default()
     };
     let kept = orbit.is_stable()
         && !has_shorter_period(&strobe)
-        && cyclic_match_with(&strobe, &s.strobe[..k], &loose);
+        && cyclic_match_with(&strobe, &simulated, &loose);
     Ok(kept.then_some(ConvergedOrbit {
         strobe,
         multipliers: orbit.multipliers,

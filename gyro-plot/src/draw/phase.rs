@@ -27,6 +27,9 @@ pub enum Trajectory {
     },
     /// A dot of 1 px per point (for a subsample far apart in time).
     Dots,
+    /// A line 2 px wide in one colour, broken where ε wraps around (the portraits of a
+    /// census, each in its attractor's colour).
+    Colour(RGBAColor),
 }
 
 /// A phase portrait: the trajectory `points` coloured by time (viridis over `t_span`),
@@ -42,6 +45,8 @@ pub struct Phase<'a> {
     pub t_span: (f64, f64),
     /// Marker radius of the stroboscopic samples, px (outlined in black from 3 px on).
     pub marker: u32,
+    /// The markers' colour.
+    pub marker_colour: RGBAColor,
     /// Line or dots.
     pub trajectory: Trajectory,
     /// Where ε goes on the x axis.
@@ -64,6 +69,7 @@ impl<'a> Phase<'a> {
             strobe,
             t_span,
             marker: 3,
+            marker_colour: RED.mix(0.9),
             trajectory: Trajectory::Line { alpha: 1.0 },
             axis: PhaseAxis::CentredOnMean,
         }
@@ -122,6 +128,24 @@ fn window_centre(p: &Phase<'_>) -> f64 {
     (centre / (PI / 4.0)).round() * (PI / 4.0)
 }
 
+/// The trajectory's segments, 2 px wide, coloured by `line(t)` at their start, none
+/// across a wrap of ε.
+fn segments<'a>(
+    points: &'a [[f64; 3]],
+    wrap: &'a dyn Fn(f64) -> f64,
+    line: impl Fn(f64) -> RGBAColor + 'a,
+) -> impl Iterator<Item = PathElement<(f64, f64)>> + 'a {
+    points.windows(2).filter_map(move |w| {
+        let (xa, xb) = (wrap(w[0][1]), wrap(w[1][1]));
+        ((xa - xb).abs() < PI).then(|| {
+            PathElement::new(
+                vec![(xa, w[0][2]), (xb, w[1][2])],
+                line(w[0][0]).stroke_width(2),
+            )
+        })
+    })
+}
+
 /// Draws the phase portrait `p` in `area`: ε̇ (rad/s) against ε mod 2π (rad).
 pub fn phase_portrait(area: &Area<'_>, p: &Phase<'_>, style: &Style) -> DrawResult {
     let centre = window_centre(p);
@@ -155,15 +179,10 @@ pub fn phase_portrait(area: &Area<'_>, p: &Phase<'_>, style: &Style) -> DrawResu
     let colour = |t: f64| viridis((t - t0) / span);
     match p.trajectory {
         Trajectory::Line { alpha } => {
-            ch.draw_series(p.points.windows(2).filter_map(|w| {
-                let (xa, xb) = (wrap(w[0][1]), wrap(w[1][1]));
-                ((xa - xb).abs() < PI).then(|| {
-                    PathElement::new(
-                        vec![(xa, w[0][2]), (xb, w[1][2])],
-                        colour(w[0][0]).mix(alpha).stroke_width(2),
-                    )
-                })
-            }))?;
+            ch.draw_series(segments(p.points, &wrap, |t| colour(t).mix(alpha)))?;
+        }
+        Trajectory::Colour(c) => {
+            ch.draw_series(segments(p.points, &wrap, |_| c))?;
         }
         Trajectory::Dots => {
             ch.draw_series(
@@ -177,7 +196,7 @@ pub fn phase_portrait(area: &Area<'_>, p: &Phase<'_>, style: &Style) -> DrawResu
     ch.draw_series(
         p.strobe
             .iter()
-            .map(|q| Circle::new((wrap(q[1]), q[2]), r, RED.mix(0.9).filled())),
+            .map(|q| Circle::new((wrap(q[1]), q[2]), r, p.marker_colour.filled())),
     )?;
     if r >= 3 {
         ch.draw_series(

@@ -230,6 +230,7 @@ fn draw_phase(area: &Area<'_>, data: &PlotCollector) -> DrawResult {
         strobe: &[],
         t_span: (t0, t1),
         marker: 0,
+        marker_colour: crate::draw::RED.mix(0.9),
         // Every sample: a line; a subsample far apart in time: dots.
         trajectory: if data.phase().is_complete() {
             Trajectory::Line { alpha: 1.0 }

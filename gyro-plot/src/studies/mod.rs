@@ -1,6 +1,7 @@
-//! The plots of the study commands — `gyro-sim regime`, `sweep-pto`, `chirp-map` and
-//! `power-map` with `--plot FILE.png` (docs/cli.md §4–7) — one module per command, each in
-//! two steps as the figures are:
+//! The plots of the study commands — `gyro-sim regime`, `sweep-pto`, `chirp-map`,
+//! `power-map`, `attractors`, `basins` and `continuation` with `--plot FILE.png`
+//! (docs/cli.md §4–7, §11–13) — one module per command (`attractors` draws both census
+//! plots), each in two steps as the figures are:
 //!
 //! * `compute` turns what the command found into the plot's data: the classes and colours
 //!   of the points, the axis ranges, the cells of a map (for [`regime`] also a run of the
@@ -12,6 +13,7 @@
 //! `render` writes the file it is given, directly: the commands render into the
 //! temporary file of [`crate::plot::png_temp_file`] and rename it when complete.
 
+pub mod attractors;
 pub mod chirp_map;
 pub mod power_map;
 pub mod regime;

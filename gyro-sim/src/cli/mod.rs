@@ -7,6 +7,8 @@
 //!   Section 4 (`gyro-sim regime`, `sweep-pto`, `chirp-map`, `power-map`), over the
 //!   library's `studies`; [`study`] — what they share (harmonic-case, steady-state and
 //!   tolerance flags, value lists like `4:16:1`, the progress bar over cases);
+//! * [`attractors`], [`basins`] — the coexisting attractors of a harmonic case and their
+//!   basins (`gyro-sim attractors`, `basins`); [`csv_out`] — a study's `--out FILE.csv`;
 //! * [`progress`] — the progress bar on stderr.
 //!
 //! Every error is a [`CliError`]: [`CliError::Usage`] (exit 2: a flag's value, a spec
@@ -15,8 +17,11 @@
 //! as clap prints them; `--help` and `--version` exit 0.
 
 pub mod args;
+pub mod attractors;
+pub mod basins;
 pub mod budget;
 pub mod chirp_map;
+pub mod csv_out;
 pub mod figures;
 pub mod outputs;
 pub mod power_map;
@@ -80,6 +85,20 @@ pub enum Command {
     /// One slow c_PTO ramp (0 → --c-max over --ramp-periods forcing periods) per case,
     /// its largest 24-period moving mean power (the paper's Fig. 14); --out writes CSV.
     PowerMap(Box<power_map::PowerMapArgs>),
+    /// The coexisting attractors of one harmonic case and their basin fractions.
+    ///
+    /// From --samples quasi-random initial states (ε0, dε/dt0) over --eps0-range ×
+    /// --eps-dot0-range, the steady state of `regime` (with the full model its periodic
+    /// orbit converged by shooting), grouped into attractors: same period and ε̇_m cycle up
+    /// to a cyclic shift at the 0.5 % rule, or chaotic ones whose ε̇_m ranges overlap. Each
+    /// with its basin fraction, ε̇_m cycle, mean power, Floquet multipliers and Lyapunov
+    /// exponent.
+    Attractors(Box<attractors::AttractorsArgs>),
+    /// The basins of attraction over a grid of initial states (PNG, CSV).
+    ///
+    /// The census of `attractors` from the centres of an --nx × --ny grid over
+    /// --eps0-range × --eps-dot0-range: each cell labelled by the attractor it reaches.
+    Basins(Box<basins::BasinsArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),
 }
@@ -127,6 +146,8 @@ pub fn main() -> ExitCode {
         Command::SweepPto(a) => sweep_pto::main(&a),
         Command::ChirpMap(a) => chirp_map::main(&a),
         Command::PowerMap(a) => power_map::main(&a),
+        Command::Attractors(a) => attractors::main(&a),
+        Command::Basins(a) => basins::main(&a),
         Command::Figures(a) => figures::main(&a),
     };
     match result {

@@ -10,21 +10,22 @@
 //! see `gyro_engine::output`). `--plot` draws the two maps as Fig. 14 does
 //! (`gyro_plot::studies::power_map`).
 
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use gyro_engine::output::{TempFile, WriteMode, write_f64, write_sidecar};
+use gyro_engine::output::write_f64;
 use gyro_engine::studies::{PowerMapOptions, PowerPoint, power_map};
 use serde::Serialize;
 
 use super::CliError;
 use super::args::{MAX_AMPLITUDE_DEG, Num, SpecArgs, TreeArgs, num, positive};
 use super::budget;
+use super::csv_out::{self, CsvOut};
 use super::progress::CaseBar;
 use super::study::{
-    List, PlotFile, ReportArgs, ToleranceArgs, check_output_path, check_plot,
-    check_stdout_conflict, emit, emit_json, is_stdout, list, power, sig, study_failed,
+    List, PlotFile, ReportArgs, ToleranceArgs, check_plot, emit, emit_json, list, power, sig,
+    study_failed,
 };
 use super::study_model::load_study;
 use super::sweep_pto::MIN_RAMP_PERIODS;
@@ -126,25 +127,13 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
     // period's steps, bounds the work.
     let ramp_s = args.ramp_periods as f64 * longest;
     budget::study("--ramp-periods with --periods", cases, ramp_s, shortest)?;
-    check_stdout_conflict(args.out.as_deref(), args.report.json)?;
-    if let Some(p) = &args.out
-        && !is_stdout(p)
-    {
-        check_output_path("--out", p)?;
-    }
+    csv_out::check(args.out.as_deref(), args.report.json)?;
     check_plot(args.plot.as_deref(), &[("--out", args.out.as_deref())])?;
     let loaded = load_study(&args.spec, &args.tree, true)?;
     loaded.require_prescribed_pitch("power-map")?;
     // Claim the output's temporary file before the long run, so that an unwritable
     // directory is reported now.
-    let temp =
-        match &args.out {
-            Some(p) if is_stdout(p) => Some(TempFile::stdout()),
-            Some(p) => Some(TempFile::new(p, "").map_err(|e| {
-                CliError::Usage(format!("--out: cannot write {}: {e}", p.display()))
-            })?),
-            None => None,
-        };
+    let csv = CsvOut::claim(args.out.as_deref())?;
     let plot = PlotFile::claim(args.plot.as_deref())?;
     let opts = PowerMapOptions {
         c_max,
@@ -174,32 +163,10 @@ pub fn main(args: &PowerMapArgs) -> Result<(), CliError> {
         amplitudes_deg: &amplitudes,
         points: &points,
     };
-    if let Some(temp) = temp {
-        let p = temp.final_path().to_path_buf();
-        let failed = |e: std::io::Error| {
-            CliError::Run(format!("--out: writing {} failed: {e}", p.display()))
-        };
-        let mode = temp.mode();
-        match write_csv(&temp, &points) {
-            // `--out - | head`: not an error.
-            Err(e) if mode == WriteMode::Stdout && e.kind() == std::io::ErrorKind::BrokenPipe => {
-                return Ok(());
-            }
-            r => r.map_err(failed)?,
-        }
-        temp.commit().map_err(failed)?;
-        if mode == WriteMode::Rename {
-            let text = serde_json::to_string(&json).map_err(std::io::Error::from);
-            text.and_then(|t| write_sidecar(&p, &t)).map_err(failed)?;
-        }
-        if args.report.notes() {
-            let to = if mode == WriteMode::Stdout {
-                "to stdout".to_owned()
-            } else {
-                p.display().to_string()
-            };
-            eprintln!("wrote CSV {to} ({} rows)", points.len());
-        }
+    if let Some(csv) = csv {
+        let sidecar = || serde_json::to_string(&json).unwrap_or_default();
+        let rows = (args.report.notes(), points.len());
+        csv.write(CSV_HEADER, |w| write_rows(w, &points), sidecar, rows)?;
     }
     if args.report.json {
         emit_json("power-map", &json)
@@ -243,11 +210,8 @@ fn plot_labels(model: &str, opts: &PowerMapOptions, points: &[PowerPoint]) -> La
     }
 }
 
-/// The CSV into the temporary file, flushed and synced.
-fn write_csv(temp: &TempFile, points: &[PowerPoint]) -> std::io::Result<()> {
-    let file = temp.create()?;
-    let mut w = BufWriter::new(file);
-    writeln!(w, "{CSV_HEADER}")?;
+/// The CSV's rows.
+fn write_rows(w: &mut dyn Write, points: &[PowerPoint]) -> std::io::Result<()> {
     for p in points {
         for (i, v) in [
             p.period_s,
@@ -261,12 +225,11 @@ fn write_csv(temp: &TempFile, points: &[PowerPoint]) -> std::io::Result<()> {
             if i > 0 {
                 w.write_all(b",")?;
             }
-            write_f64(&mut w, v)?;
+            write_f64(w, v)?;
         }
         w.write_all(b"\n")?;
     }
-    let file = w.into_inner().map_err(|e| e.into_error())?;
-    temp.sync(&file)
+    Ok(())
 }
 
 /// Two tables, periods down and amplitudes across: the best mean power (kW) and the
