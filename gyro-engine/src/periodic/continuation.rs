@@ -5,8 +5,10 @@
 //! a state of order one on one footing); the equations are the shooting residual
 //! `G(y0, p) = φ(t0 + T; t0, y0; p) − y0 − s` and, at each step of length ds along the
 //! branch's unit tangent τ, the arclength condition `τ · (x − x_k) = ds`. Newton's
-//! Jacobian is `[[Φ − I, ∂G/∂p̃], [τᵀ]]`, with ∂G/∂p by central differences. The step
-//! grows after easy corrections and shrinks after hard or failed ones.
+//! Jacobian is `[[Φ − I, ∂G/∂p̃], [τᵀ]]`, with ∂G/∂p by central differences (one-sided
+//! at an edge of the family's domain, such as c_PTO = 0). The step grows after easy
+//! corrections and shrinks after hard or failed ones, and is halved when the tangent
+//! turns by more than about 26° in one step (a step across a fold).
 //!
 //! Test functions along the branch, whose sign changes mark bifurcations:
 //!
@@ -139,6 +141,8 @@ pub struct Bifurcation<const N: usize> {
     pub kind: BifurcationKind,
     /// The orbit there.
     pub point: BranchPoint<N>,
+    /// The index of the branch's point after which it lies (before the next one).
+    pub after: usize,
 }
 
 /// Why a branch ended.
@@ -220,9 +224,14 @@ impl<F: Family<N>, const N: usize, const S: usize> Continuer<'_, F, N, S> {
         let p = self.p_of(x);
         let (g, f) = self.residual(&y, p)?;
         let h = self.opts.fd_step * p.abs().max(self.opts.p_scale);
-        let (gp, _) = self.residual(&y, p + h)?;
-        let (gm, _) = self.residual(&y, p - h)?;
-        let dp: [f64; N] = std::array::from_fn(|i| (gp[i] - gm[i]) / (2.0 * h) * self.opts.p_scale);
+        // Central differences; one-sided at an edge of the family's domain (c_PTO = 0).
+        let (gp, gm, width) = match (self.residual(&y, p + h), self.residual(&y, p - h)) {
+            (Ok((gp, _)), Ok((gm, _))) => (gp, gm, 2.0 * h),
+            (Ok((gp, _)), Err(_)) => (gp, g, h),
+            (Err(_), Ok((gm, _))) => (g, gm, h),
+            (Err(e), Err(_)) => return Err(e),
+        };
+        let dp: [f64; N] = std::array::from_fn(|i| (gp[i] - gm[i]) / width * self.opts.p_scale);
         let mut a = vec![0.0; N * N];
         for i in 0..N {
             for j in 0..N {
@@ -296,6 +305,21 @@ impl<F: Family<N>, const N: usize, const S: usize> Continuer<'_, F, N, S> {
             iterations: 10,
             residual: f64::NAN,
         })
+    }
+
+    /// Whether the step from `last` to `next` (of arclength `ds` along `last`'s tangent)
+    /// followed the branch: the tangent turned by less than [`MIN_TURN_COS`]'s angle,
+    /// and the secant is within that angle of the tangent (a corrector that converged
+    /// onto another branch, or back across a fold, moves far across the tangent).
+    fn smooth(&self, last: &BranchPoint<N>, next: &BranchPoint<N>, ds: f64) -> bool {
+        let secant: Vec<f64> = self
+            .x_of(next)
+            .iter()
+            .zip(self.x_of(last))
+            .map(|(a, b)| a - b)
+            .collect();
+        let length = dot(&secant, &secant).sqrt();
+        dot(&next.tangent, &last.tangent) >= MIN_TURN_COS && ds >= MIN_TURN_COS * length
     }
 
     fn x_of(&self, point: &BranchPoint<N>) -> Vec<f64> {
@@ -436,6 +460,15 @@ where
     }
 }
 
+/// The cosine of the largest angle between the tangents at two consecutive points (about
+/// 26°): a sharper turn means a step too long for the branch's curvature, which near a
+/// fold can jump from one side of it to the other and back onto the branch it came along.
+const MIN_TURN_COS: f64 = 0.9;
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 fn diff<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
     std::array::from_fn(|i| a[i] - b[i])
 }
@@ -458,7 +491,17 @@ where
         }
         let last = points.last().expect("a point");
         let x = c.x_of(last);
+        let ds_taken = ds;
         let next = match c.correct(&x, &last.tangent, ds) {
+            // Too sharp a turn, or a point far off the tangent: the step cut across a
+            // fold, or jumped onto another branch; halve it.
+            Ok((next, _)) if !c.smooth(last, &next, ds) => {
+                ds *= 0.5;
+                if ds < opts.ds_min {
+                    break BranchEnd::StepTooSmall;
+                }
+                continue;
+            }
             Ok((next, its)) => {
                 if its <= 3 {
                     ds = (ds * 1.5).min(opts.ds_max);
@@ -476,8 +519,12 @@ where
             }
         };
         for kind in crossings(&tests(last), &tests(&next)) {
-            if let Ok(point) = locate(c, last, kind) {
-                bifurcations.push(Bifurcation { kind, point });
+            if let Ok(point) = locate(c, last, (&next, ds_taken), kind) {
+                bifurcations.push(Bifurcation {
+                    kind,
+                    point,
+                    after: points.len() - 1,
+                });
             }
         }
         if bifurcations.len() >= opts.max_bifurcations {
@@ -534,11 +581,13 @@ where
     }
 }
 
-/// Locates a bifurcation of `kind` between `from` and the next point: regula falsi
-/// (Illinois) on the arclength σ, the orbit re-solved at each trial.
+/// Locates a bifurcation of `kind` between `from` and the next point, found at the
+/// arclength `ds` along `from`'s tangent: regula falsi (Illinois) on the arclength σ, the
+/// orbit re-solved at each trial.
 fn locate<F, const N: usize, const S: usize>(
     c: &Continuer<'_, F, N, S>,
     from: &BranchPoint<N>,
+    (next, ds): (&BranchPoint<N>, f64),
     kind: BifurcationKind,
 ) -> Result<BranchPoint<N>, ShootingError>
 where
@@ -549,8 +598,8 @@ where
     let test = |p: &BranchPoint<N>| tests(p)[k].unwrap_or(0.0);
     // The bracket: σ in (0, ds] with the far end where the sign has changed.
     let (mut lo, mut f_lo) = (0.0, test(from));
-    let mut hi = c.opts.ds_max;
-    let mut far = c.correct(&x, &from.tangent, hi)?.0;
+    let mut hi = ds;
+    let mut far = next.clone();
     // Halve until the far end is the first sign change past `from`.
     while test(&far).signum() == f_lo.signum() && hi > c.opts.ds_min {
         hi *= 0.5;

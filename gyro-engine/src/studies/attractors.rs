@@ -462,7 +462,7 @@ fn cyclic_match_with(a: &[f64], b: &[f64], c: &BranchCriterion) -> bool {
 /// Whether the cycle `a` repeats after fewer than its length of points (within the rule).
 fn has_shorter_period(a: &[f64]) -> bool {
     let (n, c, scale) = (a.len(), BranchCriterion::default(), max_abs(a));
-    (1..n).any(|d| n % d == 0 && (0..n).all(|i| close(a[i], a[(i + d) % n], scale, &c)))
+    (1..n).any(|d| n.is_multiple_of(d) && (0..n).all(|i| close(a[i], a[(i + d) % n], scale, &c)))
 }
 
 fn max_abs(a: &[f64]) -> f64 {

@@ -17,8 +17,8 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{
-    Bifurcation, Branch, BranchPoint, Complex, ContinuationOptions, Family, Orbit, Shooting,
-    ShootingError, Variational, continue_branch, flow, shoot, switch_at_period_doubling,
+    Branch, BranchPoint, Complex, ContinuationOptions, Family, Orbit, Shooting, ShootingError,
+    Variational, continue_branch, flow, shoot, switch_at_period_doubling,
 };
 use serde::Serialize;
 
@@ -231,6 +231,8 @@ pub struct BifurcationPoint {
     /// The orbit there.
     #[serde(flatten)]
     pub orbit: OrbitPoint,
+    /// The index in the branch's `points` of the point after which it lies.
+    pub after_point: usize,
 }
 
 /// One continued branch.
@@ -241,7 +243,8 @@ pub struct BranchReport {
     /// Turns of ε per orbit period (0 for an oscillation).
     pub winding: i64,
     /// Why it ended: `reached`, `out-of-bounds`, `step-too-small`, `max-points`,
-    /// `bifurcation-limit`.
+    /// `bifurcation-limit`, or `period-doubling` (it is a doubled branch, and met the
+    /// period doubling it was born at).
     pub end: &'static str,
     /// Its orbits, along the branch.
     pub points: Vec<OrbitPoint>,
@@ -411,15 +414,16 @@ pub fn bounding_bifurcations(
         let mut opts = options(p0, to);
         opts.max_bifurcations = 1;
         let b = continue_branch::<_, 2, 7>(&family, 1, orbit.clone(), p0, &opts)?;
-        Ok(b.bifurcations.first().map(|x| {
-            let margin = x.point.p - p0;
+        let b = report(&family, &b)?;
+        Ok(b.bifurcations.into_iter().next().map(|x| {
+            let margin = x.orbit.param - p0;
             BoundingBifurcation {
-                kind: x.kind.name(),
-                param: x.point.p,
-                c_pto: family.case.at(family.parameter, x.point.p).c_pto,
+                kind: x.kind,
+                param: x.orbit.param,
+                c_pto: x.orbit.c_pto,
                 margin,
                 margin_relative: if p0 == 0.0 { margin } else { margin / p0.abs() },
-                multipliers: x.point.orbit.multipliers.clone(),
+                multipliers: x.orbit.multipliers,
             }
         }))
     };
@@ -483,24 +487,53 @@ fn starting_orbit(
 }
 
 /// A branch as the JSON prints it: each orbit's strobe values, multipliers and power.
+///
+/// A fold of a branch of K forcing periods (K even) where the orbit's ε̇_m cycle repeats
+/// after K/2 periods is the period doubling of the orbit of K/2 periods at which this
+/// branch is born, seen from the doubled branch (the orbit and its copy K/2 periods later
+/// meet there, and the branch turns onto that copy): it is reported as a period doubling
+/// and the branch ends there (`end: "period-doubling"`), since beyond it the points
+/// retrace the same orbits.
 fn report(family: &GyroFamily<'_>, b: &Branch<2>) -> Result<BranchReport, StudyError> {
     let point = |p: &BranchPoint<2>| orbit_point(family, b.multiple, p);
+    let mut points: Vec<OrbitPoint> = b.points.iter().map(point).collect::<Result<_, _>>()?;
+    let mut bifurcations = Vec::with_capacity(b.bifurcations.len());
+    let mut end = b.end.name();
+    for x in &b.bifurcations {
+        let orbit = point(&x.point)?;
+        let born_here = x.kind.name() == "fold" && repeats_at_half(&orbit.eps_dot_strobe);
+        bifurcations.push(BifurcationPoint {
+            kind: if born_here {
+                "period-doubling"
+            } else {
+                x.kind.name()
+            },
+            orbit,
+            after_point: x.after,
+        });
+        if born_here {
+            points.truncate(x.after + 1);
+            end = "period-doubling";
+            break;
+        }
+    }
     Ok(BranchReport {
         forcing_periods: family.forcing_periods * b.multiple,
         winding: family.winding * b.multiple as i64,
-        end: b.end.name(),
-        points: b.points.iter().map(point).collect::<Result<_, _>>()?,
-        bifurcations: b
-            .bifurcations
-            .iter()
-            .map(|x: &Bifurcation<2>| {
-                Ok(BifurcationPoint {
-                    kind: x.kind.name(),
-                    orbit: point(&x.point)?,
-                })
-            })
-            .collect::<Result<_, StudyError>>()?,
+        end,
+        points,
+        bifurcations,
     })
+}
+
+/// Whether an even cycle of ε̇_m repeats after half its length, to 0.1 % of its largest
+/// value.
+fn repeats_at_half(strobe: &[f64]) -> bool {
+    let k = strobe.len();
+    let scale = strobe.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    k >= 2
+        && k.is_multiple_of(2)
+        && (0..k / 2).all(|i| (strobe[i] - strobe[i + k / 2]).abs() <= 1e-3 * scale)
 }
 
 fn orbit_point(
@@ -605,6 +638,69 @@ mod tests {
         );
         let after = b.points.last().unwrap();
         assert!(!after.stable && after.param < f.param, "{after:?}");
+    }
+
+    /// At 0.3 Hz, 8°, the coexisting orbits of c_PTO = 0 do not last: the paper's period-2
+    /// orbit (ε̇_m 1.744, −1.279 rad/s) folds at c_PTO ≈ 40.8 N m s/rad, and the period-4
+    /// orbit of the largest basin is born at c_PTO ≈ 2.17 by a period doubling (its ε̇_m
+    /// pairs meet there: the branch, followed from 0, turns onto its own copy two periods
+    /// later, so it is reported as that period doubling and ends there).
+    #[test]
+    fn the_coexisting_orbits_at_0_3_hz_end_at_small_dampings() {
+        let (model, jac) = gyro();
+        let case = Case {
+            amplitude_deg: [0.0, 8.0, 0.0],
+            period: 1.0 / 0.3,
+            c_pto: 0.0,
+        };
+        let run = |state: [f64; 2], to: f64| {
+            let settings = ContinuationSettings {
+                from_state: state,
+                max_branches: 1,
+                ..ContinuationSettings::new(Parameter::CPto, 0.0, to)
+            };
+            continuation(&model, &jac, &case, &settings)
+                .unwrap()
+                .branches
+                .remove(0)
+        };
+        let p2 = run([-2.3039761421335987, -2.410832017708941], 60.0);
+        assert_eq!(p2.forcing_periods, 2);
+        let s = &p2.points[0].eps_dot_strobe;
+        assert!(
+            (s[0] + 1.2793).abs() < 1e-3 && (s[1] - 1.7439).abs() < 1e-3,
+            "{s:?}"
+        );
+        let kinds: Vec<(&str, f64)> = p2
+            .bifurcations
+            .iter()
+            .map(|b| (b.kind, b.orbit.param))
+            .collect();
+        assert_eq!(kinds.len(), 1, "{kinds:?}");
+        assert_eq!(kinds[0].0, "fold");
+        assert!((kinds[0].1 - 40.8).abs() < 0.1, "{kinds:?}");
+        let p4 = run([-1.5185779787361506, 0.9225013156243929], 300.0);
+        assert_eq!((p4.forcing_periods, p4.end), (4, "period-doubling"));
+        let b = &p4.bifurcations[0];
+        assert_eq!(b.kind, "period-doubling");
+        assert!((2.1..2.2).contains(&b.orbit.param), "{}", b.orbit.param);
+        assert!(
+            repeats_at_half(&b.orbit.eps_dot_strobe),
+            "{:?}",
+            b.orbit.eps_dot_strobe
+        );
+        assert!(
+            p4.points
+                .iter()
+                .all(|p| p.stable && p.param <= b.orbit.param)
+        );
+    }
+
+    #[test]
+    fn cycles_that_repeat_at_half_their_length() {
+        assert!(repeats_at_half(&[3.0, -2.0, 3.001, -2.0]));
+        assert!(!repeats_at_half(&[3.0, -2.0, 3.1, -2.0]));
+        assert!(!repeats_at_half(&[3.0, -2.0, 3.0]));
     }
 
     /// The best fixed c_PTO of the paper's sweep at T = 5 s, 8° (5,750, where the rotating

@@ -15,6 +15,7 @@
 
 pub mod attractors;
 pub mod chirp_map;
+pub mod continuation;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;

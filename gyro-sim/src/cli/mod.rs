@@ -8,7 +8,9 @@
 //!   library's `studies`; [`study`] — what they share (harmonic-case, steady-state and
 //!   tolerance flags, value lists like `4:16:1`, the progress bar over cases);
 //! * [`attractors`], [`basins`] — the coexisting attractors of a harmonic case and their
-//!   basins (`gyro-sim attractors`, `basins`); [`csv_out`] — a study's `--out FILE.csv`;
+//!   basins (`gyro-sim attractors`, `basins`); [`continuation`] — periodic orbits followed
+//!   in a parameter with their Floquet multipliers and bifurcations; [`csv_out`] — a
+//!   study's `--out FILE.csv`;
 //! * [`progress`] — the progress bar on stderr.
 //!
 //! Every error is a [`CliError`]: [`CliError::Usage`] (exit 2: a flag's value, a spec
@@ -21,6 +23,7 @@ pub mod attractors;
 pub mod basins;
 pub mod budget;
 pub mod chirp_map;
+pub mod continuation;
 pub mod csv_out;
 pub mod figures;
 pub mod outputs;
@@ -99,6 +102,13 @@ pub enum Command {
     /// The census of `attractors` from the centres of an --nx × --ny grid over
     /// --eps0-range × --eps-dot0-range: each cell labelled by the attractor it reaches.
     Basins(Box<basins::BasinsArgs>),
+    /// Periodic orbits followed in c_PTO, the period or the pitch amplitude.
+    ///
+    /// The orbit a simulation at --from reaches (from rest, --from-state or the largest
+    /// periodic basin), converged by shooting, continued to --to by pseudo-arclength
+    /// steps: Floquet multipliers at every point; folds, period doublings, branch points
+    /// and Neimark–Sacker points located; the period-doubled branches followed.
+    Continuation(Box<continuation::ContinuationArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),
 }
@@ -148,6 +158,7 @@ pub fn main() -> ExitCode {
         Command::PowerMap(a) => power_map::main(&a),
         Command::Attractors(a) => attractors::main(&a),
         Command::Basins(a) => basins::main(&a),
+        Command::Continuation(a) => continuation::main(&a),
         Command::Figures(a) => figures::main(&a),
     };
     match result {
