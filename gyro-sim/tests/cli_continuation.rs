@@ -265,3 +265,64 @@ fn bad_values_exit_2_naming_the_flag() {
     let a = ["continuation", "--to", "10"];
     assert_usage_error(&run(&a), &a, "--from", "");
 }
+
+/// `sweep-pto`'s optimum at T = 5 s (5,750 of 5,000…6,000 in steps of 250) and the ramp's
+/// report the fold of their rotating orbit, 5,890.05 N m s/rad, and their margins to it.
+#[test]
+fn sweep_pto_optima_report_their_margin_to_the_fold() {
+    let v = json(&[
+        "sweep-pto",
+        "--period",
+        "5",
+        "--c-range",
+        "5000:6000",
+        "--steps",
+        "5",
+        "--ramp",
+        "--ramp-periods",
+        "300",
+        "--transient-periods",
+        "60",
+        "--window-periods",
+        "24",
+        "--lyapunov-periods",
+        "0",
+    ]);
+    for o in [&v["optimum"], &v["ramp"]["optimum"]] {
+        let c = o["c_pto"].as_f64().unwrap();
+        let n = &o["nearest_bifurcation"];
+        assert_eq!(n["kind"], "fold", "{o}");
+        let fold = n["c_pto"].as_f64().unwrap();
+        assert!((fold - 5890.05).abs() < 0.05, "{o}");
+        assert_eq!(
+            n["margin"].as_f64().unwrap(),
+            n["param"].as_f64().unwrap() - c
+        );
+        assert!((n["margin_relative"].as_f64().unwrap() - (fold - c) / c).abs() < 1e-12);
+        assert_eq!(o["bifurcation_above"], *n);
+        assert!(o["bifurcation_below"].is_null(), "none in 5,000…c: {o}");
+        assert!(o.get("bifurcation_note").is_none());
+    }
+    assert_eq!(v["optimum"]["c_pto"], 5750.0);
+    // The handwritten model has no Jacobian: no search, and the note says why.
+    let v = json(&[
+        "sweep-pto",
+        "--model",
+        "handwritten",
+        "--period",
+        "5",
+        "--c-range",
+        "5000:6000",
+        "--steps",
+        "2",
+        "--transient-periods",
+        "20",
+        "--window-periods",
+        "8",
+        "--lyapunov-periods",
+        "0",
+    ]);
+    assert!(v["optimum"]["nearest_bifurcation"].is_null());
+    let note = v["optimum"]["bifurcation_note"].as_str().unwrap();
+    assert!(note.contains("full model"), "{note}");
+}

@@ -8,13 +8,20 @@
 //! the largest moving mean among the windows centred after the first 24 periods (the
 //! transient from rest). The
 //! fixed values and the ramp run side by side; the results do not depend on the number
-//! of threads. `--plot` draws the mean power and the branch count against c_PTO
-//! (`gyro_plot::studies::sweep`).
+//! of threads. Each optimum's orbit (the steady state from rest at its c_PTO, with the
+//! full model) is continued both ways to its first bifurcations, the nearest of which
+//! and its margin are reported. `--plot` draws the mean power and the branch count
+//! against c_PTO (`gyro_plot::studies::sweep`).
 
 use std::path::PathBuf;
 
 use clap::Args;
 use gyro_engine::analysis::WindowSummary;
+use gyro_engine::simulate::StudyModel;
+use gyro_engine::studies::continuation::{
+    BoundingBifurcation, Case as ContinuationCase, ContinuationSettings, OrbitBounds, Parameter,
+    bounding_bifurcations,
+};
 use gyro_engine::studies::{
     RampPoint, RampSweep, RegimeReport, SweepOptimum, optimum, ramp_sweep, sweep_fixed,
 };
@@ -157,11 +164,74 @@ impl From<&WindowSummary> for RampWindow {
     }
 }
 
+/// An optimum with the bifurcations that bound its orbit (docs/cli.md §5).
+#[derive(Serialize)]
+struct OptimumJson {
+    #[serde(flatten)]
+    optimum: SweepOptimum,
+    /// The nearer of the two below.
+    nearest_bifurcation: Option<BoundingBifurcation>,
+    /// The first bifurcation along the orbit's branch toward smaller c_PTO (within the
+    /// range).
+    bifurcation_below: Option<BoundingBifurcation>,
+    /// The first toward larger c_PTO.
+    bifurcation_above: Option<BoundingBifurcation>,
+    /// Why no bifurcations were searched for, or the search failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bifurcation_note: Option<String>,
+}
+
+/// The bifurcations bounding the orbit at an optimum, or why there are none.
+type Bounds = Result<OrbitBounds, String>;
+
+impl OptimumJson {
+    fn new(optimum: SweepOptimum, bounds: Option<&Bounds>) -> Self {
+        let (below, above, note) = match bounds {
+            Some(Ok(b)) => (b.below.clone(), b.above.clone(), None),
+            Some(Err(e)) => (None, None, Some(e.clone())),
+            None => (None, None, None),
+        };
+        OptimumJson {
+            nearest_bifurcation: bounds
+                .and_then(|b| b.as_ref().ok())
+                .and_then(|b| b.nearest().cloned()),
+            bifurcation_below: below,
+            bifurcation_above: above,
+            bifurcation_note: note,
+            optimum,
+        }
+    }
+}
+
+/// The bifurcations bounding the orbit that a run from rest reaches at the optimum's
+/// c_PTO, by continuation toward both ends of the range (`gyro_engine::studies::
+/// continuation::bounding_bifurcations`); the full model of one gimbal only.
+fn bounds_at(case: &Case, o: Option<SweepOptimum>, range: (f64, f64)) -> Option<Bounds> {
+    let o = o?;
+    let (StudyModel::One(model), Some(jacobian)) = (&case.equations, case.jacobian.as_ref()) else {
+        return Some(Err(
+            "bifurcations are searched for with the full model of one gimbal (its Jacobian)"
+                .to_owned(),
+        ));
+    };
+    let c = ContinuationCase {
+        amplitude_deg: case.amplitude_deg,
+        period: case.excitation.period(),
+        c_pto: o.c_pto,
+    };
+    let settings = ContinuationSettings {
+        transient_periods: case.options.transient_periods,
+        max_branches: 1,
+        ..ContinuationSettings::new(Parameter::CPto, o.c_pto, o.c_pto)
+    };
+    Some(bounding_bifurcations(model, jacobian, &c, &settings, range).map_err(|e| e.to_string()))
+}
+
 #[derive(Serialize)]
 struct RampJson<'a> {
     ramp_periods: usize,
     duration_s: f64,
-    optimum: Option<SweepOptimum>,
+    optimum: Option<OptimumJson>,
     points_total: usize,
     points: Vec<&'a RampPoint>,
     windows: Vec<RampWindow>,
@@ -182,7 +252,7 @@ struct SweepJson<'a> {
     window_periods: usize,
     lyapunov_periods: usize,
     points: &'a [RegimeReport],
-    optimum: Option<SweepOptimum>,
+    optimum: Option<OptimumJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ramp: Option<RampJson<'a>>,
     provenance: &'a gyro_engine::provenance::Provenance,
@@ -261,6 +331,11 @@ pub fn main(args: &SweepPtoArgs) -> Result<(), CliError> {
         .transpose()
         .map_err(|e| study_failed("sweep-pto --ramp", e))?;
     let best = optimum(&points);
+    let range = (c0, c1);
+    let (bounds, ramp_bounds) = rayon::join(
+        || bounds_at(&case, best, range),
+        || bounds_at(&case, ramp.as_ref().and_then(|r| r.optimum), range),
+    );
     if let Some(plot) = plot {
         write_plot(plot, args, &case, (&points, best, ramp.as_ref()), (c0, c1))?;
     }
@@ -278,12 +353,12 @@ pub fn main(args: &SweepPtoArgs) -> Result<(), CliError> {
             window_periods: case.options.window_periods,
             lyapunov_periods: case.options.lyapunov_periods,
             points: &points,
-            optimum: best,
+            optimum: best.map(|o| OptimumJson::new(o, bounds.as_ref())),
             provenance: &case.provenance,
             ramp: ramp.as_ref().map(|r| RampJson {
                 ramp_periods: args.ramp_periods,
                 duration_s: args.ramp_periods as f64 * case.excitation.period(),
-                optimum: r.optimum,
+                optimum: r.optimum.map(|o| OptimumJson::new(o, ramp_bounds.as_ref())),
                 points_total: r.points.len(),
                 points: decimate(&r.points),
                 windows: r.windows.iter().map(RampWindow::from).collect(),
@@ -309,12 +384,18 @@ pub fn main(args: &SweepPtoArgs) -> Result<(), CliError> {
         None => "none".to_owned(),
     };
     lines.push(format!("optimum, fixed values:  {}", opt_text(&best)));
+    if let Some(b) = &bounds {
+        lines.push(format!("                        {}", bounds_text(b)));
+    }
     if let Some(r) = &ramp {
         lines.push(format!(
             "optimum, slow ramp:     {} ({} forcing periods, 24-period moving mean)",
             opt_text(&r.optimum),
             args.ramp_periods
         ));
+        if let Some(b) = &ramp_bounds {
+            lines.push(format!("                        {}", bounds_text(b)));
+        }
         if let (Some(f), Some(q)) = (best, r.optimum) {
             let rel = if f.mean_power_w > 0.0 {
                 format!(
@@ -332,6 +413,36 @@ pub fn main(args: &SweepPtoArgs) -> Result<(), CliError> {
         }
     }
     emit(&lines.join("\n"))
+}
+
+/// `nearest bifurcation: fold at c_PTO = 5890.05 (+140.05 N m s/rad, +2.44 %); below:
+/// branch-point at 3262.14`.
+fn bounds_text(b: &Bounds) -> String {
+    let one = |x: &BoundingBifurcation| {
+        format!(
+            "{} at c_PTO = {} ({}{} N m s/rad, {}{} %)",
+            x.kind,
+            sig(x.param, 7),
+            if x.margin >= 0.0 { "+" } else { "" },
+            sig(x.margin, 5),
+            if x.margin >= 0.0 { "+" } else { "" },
+            sig(100.0 * x.margin_relative, 3)
+        )
+    };
+    match b {
+        Err(e) => format!("no bifurcation search: {e}"),
+        Ok(b) => match b.nearest() {
+            None => "no bifurcation of its orbit within the range".to_owned(),
+            Some(n) => {
+                let other = [&b.below, &b.above]
+                    .into_iter()
+                    .flatten()
+                    .find(|x| !std::ptr::eq(*x, n))
+                    .map_or(String::new(), |x| format!("; the other side: {}", one(x)));
+                format!("nearest bifurcation: {}{other}", one(n))
+            }
+        },
+    }
 }
 
 /// Draws `--plot` from the fixed values, their optimum and the ramp.
