@@ -11,10 +11,15 @@ use super::classes;
 use super::runs::{self, Trace, TraceOptions};
 use super::{FigureError, FigureReport, STYLE, Settings, SharedData, Verdict, study_failed};
 use crate::draw::{self, Area, DrawResult};
+use crate::studies::attractors::{self as attractors_plot, AttractorsPlot, Starts};
 use gyro_engine::equations::{Equations, Jacobian};
 use gyro_engine::excitation::Harmonic;
 use gyro_engine::pto::PtoLaw;
-use gyro_engine::studies::{RegimeReport, StudyError, regime};
+use gyro_engine::studies::attractors::converged_steady_state;
+use gyro_engine::studies::regime::SteadyState;
+use gyro_engine::studies::{
+    Census, RegimeOptions, RegimeReport, StudyError, census, grid_states, regime,
+};
 
 /// The time shown from rest, s.
 const SHOWN: f64 = 120.0;
@@ -47,21 +52,97 @@ pub(super) struct Fig07Case {
     pub shown: Trace,
 }
 
-/// What Fig. 7 shows: the cases at [`FREQS`] and [`EXTRA`], in that order.
+/// The PNG of the basins at 0.3 Hz (beside `fig07.png`).
+pub(super) const BASINS_FILE: &str = "fig07-basins.png";
+/// The forcing frequency of the basins, Hz.
+const BASINS_HZ: f64 = 0.3;
+/// The tight tolerance of the run from rest that finds the paper's orbit (the issue's:
+/// at rtol ≤ 1e-11 a run from rest reaches period 2, at 1e-9 period 4).
+const TIGHT: f64 = 1e-11;
+
+/// The coexisting attractors at 0.3 Hz and their basins, and which of them a run from
+/// rest reaches.
+pub(super) struct Fig07Basins {
+    /// The census over the grid of initial states.
+    pub census: Census,
+    /// Cells per side of the grid.
+    pub cells: usize,
+    /// The figures' tolerance.
+    pub rtol: f64,
+    /// The picture's data.
+    pub plot: AttractorsPlot,
+    /// The attractor a run from rest reaches at the figures' tolerance, if it is one of
+    /// the census's.
+    pub from_rest: Option<usize>,
+    /// The steady state from rest at [`TIGHT`] (its periodic orbit converged), and its
+    /// attractor in the census.
+    pub from_rest_tight: (SteadyState, Option<usize>),
+}
+
+/// What Fig. 7 shows: the cases at [`FREQS`] and [`EXTRA`], in that order, and the basins
+/// at 0.3 Hz.
 pub(super) struct Fig07Data {
     /// The cases (the first three are drawn).
     pub cases: Vec<Fig07Case>,
+    /// The 0.3 Hz basins (`None` in the reports' tests).
+    pub basins: Option<Fig07Basins>,
 }
 
-/// The steady state, the settling and the first seconds of every case, in parallel.
+/// The steady state, the settling and the first seconds of every case, in parallel; and
+/// the basins.
 pub(super) fn compute(shared: &SharedData) -> Result<Fig07Data, FigureError> {
     let freqs: Vec<f64> = FREQS.iter().copied().chain([EXTRA]).collect();
-    let cases = freqs
-        .par_iter()
-        .map(|&f| case(&shared.full, &shared.jacobian, &shared.settings, f))
-        .collect::<Result<_, StudyError>>()
-        .map_err(study_failed(7))?;
-    Ok(Fig07Data { cases })
+    let (cases, basins) = rayon::join(
+        || {
+            freqs
+                .par_iter()
+                .map(|&f| case(&shared.full, &shared.jacobian, &shared.settings, f))
+                .collect::<Result<Vec<_>, StudyError>>()
+        },
+        || basins(shared),
+    );
+    Ok(Fig07Data {
+        cases: cases.map_err(study_failed(7))?,
+        basins: Some(basins.map_err(study_failed(7))?),
+    })
+}
+
+/// The census of the 0.3 Hz case over a grid of `basin_cells`² initial states (ε0 in
+/// [−π, π), ε̇0 in [−3, 3) rad/s), and the runs from rest at both tolerances.
+fn basins(shared: &SharedData) -> Result<Fig07Basins, StudyError> {
+    let s = &shared.settings;
+    let exc = Harmonic::from_degrees([0.0, 8.0, 0.0], 1.0 / BASINS_HZ)?;
+    let ranges = ((-std::f64::consts::PI, std::f64::consts::PI), (-3.0, 3.0));
+    let n = s.basin_cells;
+    let states = grid_states(n, n, ranges.0, ranges.1);
+    let (full, jac) = (&shared.full, Some(&shared.jacobian));
+    // Its own progress would reset the figures' bar: none.
+    let census = census(full, jac, &exc, 0.0, &states, &s.regime, &())?;
+    let starts = Starts::Grid {
+        nx: n,
+        ny: n,
+        labels: census.labels.clone(),
+    };
+    let plot = attractors_plot::compute(full, &exc, 0.0, &s.regime, &census, starts, ranges)?;
+    let at = |tol: f64| {
+        let o = RegimeOptions {
+            rtol: tol,
+            atol: tol,
+            lyapunov_periods: 0,
+            ..s.regime
+        };
+        converged_steady_state(full, jac, &exc, 0.0, &o).map(|(st, _)| st)
+    };
+    let rest = at(s.regime.rtol)?;
+    let tight = at(TIGHT)?;
+    Ok(Fig07Basins {
+        from_rest: census.find(&rest),
+        from_rest_tight: (tight.clone(), census.find(&tight)),
+        census,
+        cells: n,
+        rtol: s.regime.rtol,
+        plot,
+    })
 }
 
 fn case(
@@ -103,7 +184,8 @@ fn case(
     })
 }
 
-/// Draws the figure into `path`: one row per frequency of [`FREQS`].
+/// Draws the figure into `path`: one row per frequency of [`FREQS`]; and the basins
+/// into [`BASINS_FILE`] beside it.
 pub(super) fn draw(data: &Fig07Data, path: &Path) -> Result<(), FigureError> {
     super::write_png(
         path,
@@ -112,6 +194,27 @@ pub(super) fn draw(data: &Fig07Data, path: &Path) -> Result<(), FigureError> {
         "c_PTO = 0, from rest (ε = dε/dt = 0). Alternate forcing periods shaded; red dots: \
          dε/dt at each pitch maximum (once per period). Regime: steady state after 100 periods.",
         |body| draw::grid(body, (3, 1), &data.cases, draw_case),
+    )?;
+    if let Some(b) = &data.basins {
+        draw_basins(b, &path.with_file_name(BASINS_FILE))?;
+    }
+    Ok(())
+}
+
+/// The basins of the 0.3 Hz attractors and their portraits (`gyro-sim basins`' plot).
+fn draw_basins(b: &Fig07Basins, path: &Path) -> Result<(), FigureError> {
+    super::write_png(
+        path,
+        attractors_plot::SIZE,
+        "Fig. 7 (0.3 Hz) — coexisting attractors at 8° harmonic pitch, c_PTO = 0, and their basins",
+        &format!(
+            "{} attractors over {n} × {n} initial states (ε0, dε/dt0): each cell the steady state \
+             from its centre after 100 forcing periods, periodic orbits converged by shooting; \
+             right: each attractor's phase portrait, black: dε/dt at the pitch maxima.",
+            b.census.attractors.len(),
+            n = b.cells
+        ),
+        |body| attractors_plot::draw_body(body, &b.plot),
     )
 }
 
@@ -204,6 +307,7 @@ fn case_sentence(c: &Fig07Case) -> String {
 /// 1 at 0.1 Hz, chaos at 0.2 Hz, period 2 at 0.3 Hz), which make the verdict.
 pub(super) fn report(data: &Fig07Data) -> FigureReport {
     let mut ours: Vec<String> = data.cases.iter().map(case_sentence).collect();
+    let basins = data.basins.as_ref().map(basins_sentences);
     let get = |f: f64| {
         data.cases
             .iter()
@@ -226,10 +330,94 @@ pub(super) fn report(data: &Fig07Data) -> FigureReport {
         period_text(b(0.3), get(0.3)),
         period_text(b(EXTRA), get(EXTRA)),
     ));
+    let mut checks = checks.to_vec();
+    if let Some((sentences, paper_orbit_found)) = basins {
+        ours.extend(sentences);
+        checks.push(paper_orbit_found);
+    }
     FigureReport::new(7, TITLE, PAPER, ours, Verdict::from_checks(&checks)).with_steady_states(
         "8° pitch, c_PTO = 0, at 0.1, 0.2, 0.3 and 0.31 Hz".to_owned(),
         data.cases.iter().map(|c| c.regime.clone()).collect(),
     )
+}
+
+/// The basins in words — each attractor with its basin, the one reached from rest at
+/// each tolerance — and whether the paper's period 2 is the one reached from rest at the
+/// tight tolerance and an attractor of the census.
+fn basins_sentences(b: &Fig07Basins) -> (Vec<String>, bool) {
+    let n = b.cells * b.cells;
+    let list: Vec<String> = b
+        .census
+        .attractors
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            let strobe: Vec<String> = a.eps_dot_strobe.iter().map(|v| format!("{v:.3}")).collect();
+            let mu = a.floquet_multipliers.as_ref().map_or(String::new(), |m| {
+                format!(", |μ|max {:.3}", m[0][0].hypot(m[0][1]))
+            });
+            format!(
+                "{} {} ({}{mu}), {} ({} of {n})",
+                attractors_plot::name(k),
+                a.words(),
+                if a.branches.is_some() {
+                    format!("ε̇_m {} rad/s", strobe.join(", "))
+                } else {
+                    format!("ε̇_m in [{}] rad/s", strobe.join(", "))
+                },
+                attractors_plot::percent(a.basin_fraction),
+                a.samples
+            )
+        })
+        .collect();
+    let first = format!(
+        "Coexisting attractors at {BASINS_HZ} Hz, 8°, c_PTO = 0 ({BASINS_FILE}: {} × {} initial \
+         states ε0 in [−π, π), ε̇0 in [−3, 3) rad/s, basin fractions of the grid): {}.",
+        b.cells,
+        b.cells,
+        list.join("; ")
+    );
+    let which = |k: Option<usize>| {
+        k.map_or("no attractor of the census".to_owned(), |k| {
+            let a = &b.census.attractors[k];
+            format!(
+                "{} ({}, basin {})",
+                attractors_plot::name(k),
+                a.words(),
+                attractors_plot::percent(a.basin_fraction)
+            )
+        })
+    };
+    let (tight, tight_k) = &b.from_rest_tight;
+    let tight_period = tight.summary.branches.branches();
+    let strobe: Vec<String> = tight
+        .strobe
+        .iter()
+        .take(tight_period.unwrap_or(2))
+        .map(|v| format!("{v:.3}"))
+        .collect();
+    let paper = tight_period == Some(2) && tight_k.is_some();
+    let tight_text = match tight_k {
+        Some(_) => which(*tight_k),
+        None => format!("{} (ε̇_m {} rad/s)", which(None), strobe.join(", ")),
+    };
+    let second = format!(
+        "Which one the paper saw: from rest, ours settles at rtol = atol = {:e} on {} and at \
+         {TIGHT:e} on {tight_text}{}{}.",
+        b.rtol,
+        which(b.from_rest),
+        if paper {
+            ", the paper's period 2"
+        } else {
+            ", not the paper's period 2"
+        },
+        if b.from_rest != *tight_k {
+            ": the tolerance alone picks the attractor reached from rest"
+        } else {
+            ""
+        }
+    );
+    (vec![first, second], paper)
 }
 
 /// `period 2, λ = -0.031/s`, `chaotic (> 16 branches), λ = …`.
@@ -258,6 +446,7 @@ fn period_text(b: Option<usize>, r: Option<&RegimeReport>) -> String {
 mod tests {
     use super::super::test_data::regime;
     use super::*;
+    use gyro_engine::studies::Attractor;
 
     fn case(
         f: f64,
@@ -282,6 +471,7 @@ mod tests {
 
     fn data(at_03: Option<usize>, split: Option<f64>) -> Fig07Data {
         Fig07Data {
+            basins: None,
             cases: vec![
                 case(0.1, Some(1), Some(3), None),
                 case(0.2, None, None, None),
@@ -331,9 +521,123 @@ mod tests {
         );
     }
 
+    fn attractor(branches: usize, strobe: Vec<f64>, samples: usize) -> Attractor {
+        Attractor {
+            branches: Some(branches),
+            chaotic: false,
+            classification: "periodic",
+            rotation: false,
+            rotation_direction: "none",
+            basin_fraction: samples as f64 / 64.0,
+            samples,
+            mean_power_w: 0.0,
+            eps_dot_strobe: strobe,
+            lyapunov_per_s: Some(-0.1),
+            floquet_multipliers: Some(vec![[0.17, 0.0], [0.01, 0.0]]),
+            initial_state: [0.0, 0.0],
+        }
+    }
+
+    fn steady(branches: usize, strobe: Vec<f64>) -> SteadyState {
+        use gyro_engine::analysis::{BranchCount, WindowSummary};
+        SteadyState {
+            summary: WindowSummary {
+                t_start: 0.0,
+                t_end: 1.0,
+                t_centre: 0.5,
+                forcing_period: 1.0,
+                frequency_hz: 1.0,
+                c_pto: 0.0,
+                branches: BranchCount::Periodic(branches),
+                branches_amplitude: BranchCount::Periodic(branches),
+                rotation: false,
+                mean_power_w: 0.0,
+                max_power_w: 0.0,
+                eps_dot_amplitude_max: None,
+                eps_bar_mean: None,
+                eps_dot_min: -1.0,
+                eps_dot_max: 1.0,
+                extremes: 2,
+                strobe_samples: 2,
+            },
+            strobe,
+            start_state: [0.0, 0.0],
+            window: [0.0, 1.0],
+        }
+    }
+
+    /// An 8 × 8 grid: a period 4 (40 cells), the paper's period 2 (24): from rest the
+    /// figures' tolerance reaches the first, the tight one the second.
+    fn basins(tight_found: bool) -> Fig07Basins {
+        let census = Census {
+            initial_states: vec![[0.0, 0.0]; 64],
+            labels: vec![0; 64],
+            attractors: vec![
+                attractor(4, vec![3.32, -2.138, 3.231, -2.103], 40),
+                attractor(2, vec![1.744, -1.279], 24),
+            ],
+        };
+        let tight = steady(2, vec![1.744, -1.279]);
+        Fig07Basins {
+            plot: AttractorsPlot {
+                starts: Starts::Grid {
+                    nx: 8,
+                    ny: 8,
+                    labels: vec![0; 64],
+                },
+                eps0_range: (-3.0, 3.0),
+                eps_dot0_range: (-3.0, 3.0),
+                legend: Vec::new(),
+                portraits: Vec::new(),
+            },
+            from_rest: Some(0),
+            from_rest_tight: (tight, tight_found.then_some(1)),
+            census,
+            cells: 8,
+            rtol: 1e-9,
+        }
+    }
+
+    #[test]
+    fn the_basins_and_the_orbit_the_paper_saw() {
+        let mut d = data(Some(4), Some(0.01));
+        d.basins = Some(basins(true));
+        let r = report(&d);
+        assert_eq!(r.verdict, Verdict::Partly, "period 4 from rest at 1e-9");
+        assert_eq!(
+            r.ours[5],
+            "Coexisting attractors at 0.3 Hz, 8°, c_PTO = 0 (fig07-basins.png: 8 × 8 initial \
+             states ε0 in [−π, π), ε̇0 in [−3, 3) rad/s, basin fractions of the grid): A1 \
+             period 4, oscillation (ε̇_m 3.320, -2.138, 3.231, -2.103 rad/s, |μ|max 0.170), \
+             62.5 % (40 of 64); A2 period 2, oscillation (ε̇_m 1.744, -1.279 rad/s, |μ|max \
+             0.170), 37.5 % (24 of 64)."
+        );
+        assert_eq!(
+            r.ours[6],
+            "Which one the paper saw: from rest, ours settles at rtol = atol = 1e-9 on A1 \
+             (period 4, oscillation, basin 62.5 %) and at 1e-11 on A2 (period 2, oscillation, \
+             basin 37.5 %), the paper's period 2: the tolerance alone picks the attractor \
+             reached from rest."
+        );
+        let mut d = data(Some(2), None);
+        d.basins = Some(basins(false));
+        let r = report(&d);
+        assert_eq!(
+            r.verdict,
+            Verdict::Partly,
+            "the tight orbit is not in the census"
+        );
+        assert!(
+            r.ours[6].contains("on no attractor of the census"),
+            "{}",
+            r.ours[6]
+        );
+    }
+
     #[test]
     fn nothing_like_the_paper_differs() {
         let d = Fig07Data {
+            basins: None,
             cases: vec![
                 case(0.1, None, None, None),
                 case(0.2, Some(1), None, None),

@@ -10,12 +10,14 @@ use super::classes::{self, Span};
 use super::runs::{self, Trace, TraceOptions};
 use super::shared::RampCase;
 use super::{
-    FigureError, FigureReport, Portrait, STYLE, Settings, SharedData, Verdict, study_failed,
+    FigureError, FigureReport, Portrait, STYLE, Settings, SharedData, Verdict, bounds, study_failed,
 };
 use crate::draw::{self, Area, Axes, BarLabels, DrawResult, Swatch, TimeBar};
 use gyro_engine::excitation::Harmonic;
 use gyro_engine::pto::PtoLaw;
+use gyro_engine::studies::continuation::{BoundingBifurcation, OrbitBounds};
 use gyro_engine::studies::{RampOptimum, RegimeReport};
+use rayon::prelude::*;
 
 /// Forcing period of the phase-portrait examples, s.
 const EXAMPLE_T: f64 = 5.0;
@@ -46,6 +48,9 @@ pub(super) struct Fig12Column {
     pub windows: Vec<RampWindow>,
     /// The largest moving mean power and its c_PTO (`None`: no candidate).
     pub optimum: Option<RampOptimum>,
+    /// The bifurcations bounding the orbit at the optimum (by continuation from the steady
+    /// state at its c_PTO), or why there are none; `None` without an optimum.
+    pub bounds: Option<Result<OrbitBounds, String>>,
 }
 
 impl Fig12Column {
@@ -69,6 +74,15 @@ impl Fig12Column {
                 })
                 .collect(),
             optimum: r.sweep.optimum,
+            bounds: None,
+        }
+    }
+
+    /// The first bifurcation above the optimum's orbit, if found.
+    fn above(&self) -> Option<&BoundingBifurcation> {
+        match &self.bounds {
+            Some(Ok(b)) => b.above.as_ref(),
+            _ => None,
         }
     }
 
@@ -147,8 +161,14 @@ pub(super) fn compute(shared: &SharedData) -> Result<Fig12Data, FigureError> {
     let s = &shared.settings;
     let columns = shared
         .ramps_at(8.0)
-        .into_iter()
-        .map(|r| Fig12Column::of(r, s))
+        .into_par_iter()
+        .map(|r| {
+            let mut col = Fig12Column::of(r, s);
+            col.bounds = col
+                .optimum
+                .map(|o| bounds::optimum_bounds(shared, col.period_s, o.c_pto));
+            col
+        })
         .collect();
     let exc = Harmonic::from_degrees([0.0, 8.0, 0.0], EXAMPLE_T)
         .map_err(|e| study_failed(12)(e.into()))?;
@@ -181,7 +201,8 @@ pub(super) fn draw(data: &Fig12Data, path: &Path) -> Result<(), FigureError> {
         &format!(
             "Top: one run per period with c_PTO rising linearly 0 → {} N m s/rad over {} periods; \
              windows of 24 periods shaded by regime (oscillation only above the range shown); \
-             red: c_PTO of the largest 24-period moving mean power. Bottom: T = {} s at fixed c_PTO.",
+             red: c_PTO of the largest 24-period moving mean power; black dashed: the first \
+             bifurcation above the optimum's orbit, by continuation. Bottom: T = {} s at fixed c_PTO.",
             draw::num(data.c_max),
             data.ramp_cycles,
             draw::num(EXAMPLE_T)
@@ -254,7 +275,23 @@ fn draw_columns(area: &Area<'_>, data: &Fig12Data) -> DrawResult {
         opt.iter().copied(),
         draw::RED.stroke_width(3),
     ))?;
-    draw::dots(&mut ch, opt.iter().copied(), draw::RED.to_rgba(), 5)
+    draw::dots(&mut ch, opt.iter().copied(), draw::RED.to_rgba(), 5)?;
+    let folds: Vec<(f64, f64)> = cols
+        .iter()
+        .filter_map(|c| c.above().map(|b| (c.period_s, b.param.min(y_top))))
+        .collect();
+    ch.draw_series(DashedLineSeries::new(
+        folds.iter().copied(),
+        8,
+        6,
+        BLACK.stroke_width(2),
+    ))?;
+    ch.draw_series(
+        folds
+            .iter()
+            .map(|&p| Circle::new(p, 4, BLACK.stroke_width(2))),
+    )?;
+    Ok(())
 }
 
 fn draw_legend(legend: &Area<'_>) -> DrawResult {
@@ -279,6 +316,14 @@ fn draw_legend(legend: &Area<'_>) -> DrawResult {
         (800, 6),
         draw::RED.to_rgba(),
         "optimal c_PTO (largest mean power)",
+        Swatch::Line,
+        &STYLE,
+    )?;
+    draw::legend_entry(
+        legend,
+        (1230, 6),
+        BLACK.to_rgba(),
+        "its orbit's bifurcation above (○)",
         Swatch::Line,
         &STYLE,
     )
@@ -331,6 +376,66 @@ fn by_period(values: impl Iterator<Item = (f64, f64)>) -> String {
         .join(", ")
 }
 
+/// The bifurcation above each optimum's orbit by period, with its margin; how many are
+/// folds and how close; the periods without one, and why.
+fn bounds_sentence(cols: &[Fig12Column]) -> String {
+    let found: Vec<(f64, &BoundingBifurcation)> = cols
+        .iter()
+        .filter_map(|c| c.above().map(|b| (c.period_s, b)))
+        .collect();
+    let listing: Vec<String> = found
+        .iter()
+        .map(|(t, b)| {
+            format!(
+                "{} s: {} {:.2} ({:+.2} %)",
+                draw::num(*t),
+                b.kind,
+                b.param,
+                100.0 * b.margin_relative
+            )
+        })
+        .collect();
+    let folds: Vec<f64> = found
+        .iter()
+        .filter(|(_, b)| b.kind == "fold")
+        .map(|(_, b)| 100.0 * b.margin_relative)
+        .collect();
+    let (lo, hi) = folds
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &m| {
+            (a.min(m), b.max(m))
+        });
+    let spread = if folds.is_empty() {
+        String::new()
+    } else {
+        format!(", {:.2} % to {:.2} % above the optimum", lo, hi)
+    };
+    let missing: Vec<String> = cols
+        .iter()
+        .filter(|c| c.optimum.is_some() && c.above().is_none())
+        .map(|c| match &c.bounds {
+            Some(Err(e)) => format!("{} s ({e})", draw::num(c.period_s)),
+            _ => format!("{} s (none up to the ramp's end)", draw::num(c.period_s)),
+        })
+        .collect();
+    let missing = if missing.is_empty() {
+        String::new()
+    } else {
+        format!("; none found at {}", missing.join(", "))
+    };
+    format!(
+        "The bifurcation bounding each optimum's orbit from above, by continuation from the \
+         steady state at the optimal c_PTO (c_PTO there, margin): {}; {} of {} are folds{spread}{missing}.",
+        if listing.is_empty() {
+            "none".to_owned()
+        } else {
+            listing.join(", ")
+        },
+        folds.len(),
+        found.len(),
+    )
+}
+
 /// The report: the optima by period, how they fall and lie in rotation, the rotation
 /// region's width, the examples. Verdict: the optimum falls with the period (first above
 /// last, and in at least half the steps), it lies in rotation at every period, and the
@@ -373,6 +478,7 @@ pub(super) fn report(data: &Fig12Data) -> FigureReport {
             by_period(cols.iter().map(|c| c.period_s).zip(widths.iter().copied()))
         ),
     ];
+    ours.push(bounds_sentence(cols));
     if let [a, b] = &data.examples[..] {
         let (a, b) = (&a.regime, &b.regime);
         ours.push(format!(
@@ -415,6 +521,7 @@ mod tests {
                 c_pto: opt,
                 mean_power_w: 5000.0,
             }),
+            bounds: None,
         }
     }
 
@@ -464,7 +571,63 @@ mod tests {
             "{}",
             r.ours[2]
         );
-        assert_eq!(r.ours.len(), 3, "no examples");
+        assert_eq!(r.ours.len(), 4, "no examples");
+        assert_eq!(
+            r.ours[3],
+            "The bifurcation bounding each optimum's orbit from above, by continuation from \
+             the steady state at the optimal c_PTO (c_PTO there, margin): none; 0 of 0 are \
+             folds; none found at 3 s (none up to the ramp's end), 6 s (none up to the ramp's \
+             end), 9 s (none up to the ramp's end), 12 s (none up to the ramp's end), 15 s \
+             (none up to the ramp's end)."
+        );
+    }
+
+    /// Each optimum's bifurcation above with its margin; the periods without one, and why.
+    #[test]
+    fn the_folds_above_the_optima_and_their_margins() {
+        let mut d = sweep(|t| 6000.0 - 300.0 * t, |t| 3000.0 - 100.0 * t);
+        for (k, col) in d.columns.iter_mut().enumerate() {
+            let c = col.optimum.unwrap().c_pto;
+            let above = |kind: &'static str, m: f64| BoundingBifurcation {
+                kind,
+                param: c * (1.0 + m),
+                c_pto: c * (1.0 + m),
+                margin: c * m,
+                margin_relative: m,
+                multipliers: vec![[1.0, 0.0], [1e-4, 0.0]],
+            };
+            col.bounds = Some(match k {
+                0 => Err("the steady state at the start of the range is chaotic".to_owned()),
+                1 => Ok(OrbitBounds {
+                    param: c,
+                    forcing_periods: 1,
+                    winding: -1,
+                    stable: true,
+                    multipliers: Vec::new(),
+                    below: None,
+                    above: Some(above("branch-point", 0.2)),
+                }),
+                _ => Ok(OrbitBounds {
+                    param: c,
+                    forcing_periods: 1,
+                    winding: -1,
+                    stable: true,
+                    multipliers: Vec::new(),
+                    below: None,
+                    above: Some(above("fold", 0.01 * k as f64)),
+                }),
+            });
+        }
+        let r = report(&d);
+        assert_eq!(
+            r.ours[3],
+            "The bifurcation bounding each optimum's orbit from above, by continuation from \
+             the steady state at the optimal c_PTO (c_PTO there, margin): 6 s: branch-point \
+             5040.00 (+20.00 %), 9 s: fold 3366.00 (+2.00 %), 12 s: fold 2472.00 (+3.00 %), \
+             15 s: fold 1560.00 (+4.00 %); 3 of 4 are folds, 2.00 % to 4.00 % above the \
+             optimum; none found at 3 s (the steady state at the start of the range is \
+             chaotic)."
+        );
     }
 
     #[test]
@@ -494,7 +657,7 @@ mod tests {
             .collect();
         let r = report(&d);
         assert_eq!(
-            r.ours[3],
+            r.ours[4],
             "Phase examples at T = 5 s: c_PTO = 2000 (period 1 (1 branch of ε̇_a), \
              oscillation, λ = -0.250/s) and 3000 (period 1 (1 branch of ε̇_a), rotation, λ = \
              -0.250/s)."

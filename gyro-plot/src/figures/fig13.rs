@@ -9,7 +9,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::classes::{self, Class, Span};
-use super::{FigureError, FigureReport, Progress, STYLE, SharedData, Verdict, study_failed};
+use super::{
+    FigureError, FigureReport, Progress, STYLE, SharedData, Verdict, bounds, study_failed,
+};
 use crate::draw::{self, Area, Axes, Chart, DrawResult, PowerScale, Swatch};
 use gyro_engine::analysis::{
     ExtremaTracker, MovingMeanPower, WindowAnalyzer, amplitude_mean_series, boundaries_by_cycles,
@@ -19,6 +21,7 @@ use gyro_engine::integrate::GridSampler;
 use gyro_engine::integrate::{Options, Step};
 use gyro_engine::pto::PtoLaw;
 use gyro_engine::simulate::{Integrator, RunConfig, run};
+use gyro_engine::studies::continuation::{BoundingBifurcation, OrbitBounds};
 use gyro_engine::studies::{RegimeReport, StudyError};
 
 /// The forcing period, s.
@@ -31,7 +34,8 @@ const PAPER: &str = "\"The unloaded response with no external damping (c_PTO = 0
     with a single branch … a regime of rotation can be identified at the single branch … \
     further increasing the damping … leads the system back to chaos, specifically between \
     6,000 and 8,000 Nms/rad … beyond 8,000 Nms/rad the system becomes periodic once again … \
-    the optimal c_PTO overall is just below 6,000 Nms/rad, within the rotation region\".";
+    the optimal c_PTO overall is just below 6,000 Nms/rad, within the rotation region but \
+    close to the boundary with the chaotic region\".";
 
 /// One half-cycle of ε̇ along the ramp: its amplitude and mean.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,6 +93,11 @@ pub(super) struct Fig13Data<'a> {
     pub c_step: f64,
     /// The ramp's length, forcing periods.
     pub ramp_cycles: usize,
+    /// The bifurcations bounding the orbit at the ramp's optimum (`None`: no optimum), or
+    /// why there are none.
+    pub ramp_bounds: Option<Result<OrbitBounds, String>>,
+    /// Those of the best fixed value's orbit: its c_PTO and its bounds.
+    pub fixed_bounds: Option<(f64, Result<OrbitBounds, String>)>,
 }
 
 /// Makes Fig. 13 into `png` (compute, a tick for the ramp, draw, report).
@@ -108,13 +117,26 @@ pub(super) fn compute(shared: &SharedData) -> Result<Fig13Data<'_>, FigureError>
     let exc =
         Harmonic::from_degrees([0.0, 8.0, 0.0], PERIOD).map_err(|e| study_failed(13)(e.into()))?;
     let ramp = ramp(shared, &exc).map_err(study_failed(13))?;
-    Ok(Fig13Data {
+    let mut data = Fig13Data {
         ramp,
         fixed: &shared.fixed_t5,
         c_max: s.c_max,
         c_step: s.c_step,
         ramp_cycles: s.fig13_ramp_cycles,
-    })
+        ramp_bounds: None,
+        fixed_bounds: None,
+    };
+    let best_fixed = data.best_fixed().map(|r| r.c_pto);
+    let (ramp_bounds, fixed_bounds) = rayon::join(
+        || {
+            data.optimum()
+                .map(|o| bounds::optimum_bounds(shared, PERIOD, o.c_pto))
+        },
+        || best_fixed.map(|c| (c, bounds::optimum_bounds(shared, PERIOD, c))),
+    );
+    data.ramp_bounds = ramp_bounds;
+    data.fixed_bounds = fixed_bounds;
+    Ok(data)
 }
 
 /// The smallest and largest power of each forcing period, from samples on a grid.
@@ -244,6 +266,21 @@ fn ramp(shared: &SharedData, exc: &Harmonic) -> Result<Fig13Ramp, StudyError> {
 }
 
 impl Fig13Data<'_> {
+    /// The fixed value of largest mean power.
+    fn best_fixed(&self) -> Option<&RegimeReport> {
+        self.fixed
+            .iter()
+            .max_by(|a, b| a.mean_power_w.total_cmp(&b.mean_power_w))
+    }
+
+    /// The bifurcations bounding the ramp optimum's orbit, found.
+    fn bifurcations(&self) -> Vec<&BoundingBifurcation> {
+        match &self.ramp_bounds {
+            Some(Ok(b)) => [&b.below, &b.above].into_iter().flatten().collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// The largest moving mean power after the first window (the transient from rest),
     /// the first of equals.
     fn optimum(&self) -> Option<MeanPower> {
@@ -288,7 +325,8 @@ pub(super) fn draw(data: &Fig13Data<'_>, path: &Path) -> Result<(), FigureError>
         &format!(
             "One run of {} periods with c_PTO linear in time 0 → {} N m s/rad (shown to {}: P ≈ 0 \
              beyond). Shaded: 24-period windows in rotation (dε/dt never changes sign). Top: steady \
-             state at fixed c_PTO (every {}).",
+             state at fixed c_PTO (every {}). Dashed: the bifurcations bounding the optimum's \
+             orbit, by continuation.",
             data.ramp_cycles,
             draw::num(data.c_max),
             draw::num(x_top),
@@ -344,7 +382,29 @@ fn draw_half_cycles(
         &STYLE.label_areas(30, 84),
     )?;
     shade_rotation(&mut ch, &data.ramp)?;
-    draw::dots(&mut ch, hc.iter().map(|p| (p.c_pto, value(p))), colour, 1)
+    draw::dots(&mut ch, hc.iter().map(|p| (p.c_pto, value(p))), colour, 1)?;
+    mark_bifurcations(&mut ch, data, false)
+}
+
+/// The bifurcations bounding the ramp optimum's orbit as dashed vertical lines, named
+/// when `named`.
+fn mark_bifurcations(ch: &mut Chart<'_, '_>, data: &Fig13Data<'_>, named: bool) -> DrawResult {
+    let (x, y) = (ch.x_range(), ch.y_range());
+    for b in data.bifurcations() {
+        if !x.contains(&b.param) {
+            continue;
+        }
+        let line = [(b.param, y.start), (b.param, y.end)];
+        ch.draw_series(DashedLineSeries::new(line, 8, 6, BLACK.stroke_width(2)))?;
+        if named {
+            let label = format!("{} {:.2}", b.kind, b.param);
+            let at = (b.param, y.end - 0.06 * (y.end - y.start));
+            ch.draw_series(std::iter::once(
+                EmptyElement::at(at) + Text::new(label, (6, 0), STYLE.font(16)),
+            ))?;
+        }
+    }
+    Ok(())
 }
 
 /// The per-period maxima and minima of the power, its moving mean and the optimum.
@@ -392,7 +452,7 @@ fn draw_power(area: &Area<'_>, data: &Fig13Data<'_>, x_top: f64) -> DrawResult {
             BLACK.stroke_width(2),
         )))?;
     }
-    Ok(())
+    mark_bifurcations(&mut ch, data, true)
 }
 
 fn draw_legend(legend: &Area<'_>) -> DrawResult {
@@ -540,7 +600,14 @@ struct PaperChecks {
     exceptions: Vec<f64>,
     /// The ramp's optimum lies in rotation.
     optimum_in_rotation: bool,
+    /// The margin from the ramp's optimum up to the fold bounding its orbit, relative to
+    /// the optimum (`None`: no fold above it found).
+    fold_margin: Option<f64>,
 }
+
+/// "Close to the boundary": the fold bounding the optimum's orbit within this fraction of
+/// the optimal c_PTO.
+const CLOSE: f64 = 0.05;
 
 impl PaperChecks {
     fn of(data: &Fig13Data<'_>) -> PaperChecks {
@@ -561,7 +628,20 @@ impl PaperChecks {
                 .map(|r| r.c_pto)
                 .collect(),
             optimum_in_rotation: data.optimum_in_rotation(),
+            fold_margin: match &data.ramp_bounds {
+                Some(Ok(b)) => b
+                    .above
+                    .as_ref()
+                    .filter(|a| a.kind == "fold")
+                    .map(|a| a.margin_relative),
+                _ => None,
+            },
         }
+    }
+
+    /// The optimum close to the boundary: its orbit folds within [`CLOSE`] above it.
+    fn near_fold(&self) -> bool {
+        self.fold_margin.is_some_and(|m| (0.0..CLOSE).contains(&m))
     }
 
     /// Periodic beyond 8,000 N m s/rad: at least 90 % of the values there.
@@ -569,14 +649,15 @@ impl PaperChecks {
         self.above > 0 && 10 * self.above_periodic >= 9 * self.above
     }
 
-    /// The five checks of the verdict.
-    fn all(&self) -> [bool; 5] {
+    /// The six checks of the verdict.
+    fn all(&self) -> [bool; 6] {
         [
             self.chaotic_at_0,
             self.rotation_between,
             self.chaos_again,
             self.periodic_beyond(),
             self.optimum_in_rotation,
+            self.near_fold(),
         ]
     }
 
@@ -591,14 +672,21 @@ impl PaperChecks {
         format!(
             "Paper vs ours: chaotic at c_PTO = 0 — {}; periodic rotation with 1 branch between \
              2,000 and 6,000 — {}; chaos again between 6,000 and 8,000 — {}; periodic beyond \
-             8,000 — {} ({} of {} values{exceptions}); optimum within rotation — {}.",
+             8,000 — {} ({} of {} values{exceptions}); optimum within rotation — {}; close \
+             to the boundary — {}.",
             yes(self.chaotic_at_0),
             yes(self.rotation_between),
             yes(self.chaos_again),
             yes(self.periodic_beyond()),
             self.above_periodic,
             self.above,
-            yes(self.optimum_in_rotation)
+            yes(self.optimum_in_rotation),
+            match self.fold_margin {
+                Some(m) if self.near_fold() =>
+                    format!("yes (a fold of its orbit {:.2} % above it)", 100.0 * m),
+                Some(m) => format!("no (its orbit folds {:.2} % above it)", 100.0 * m),
+                None => "no (no fold of its orbit above it found)".to_owned(),
+            }
         )
     }
 }
@@ -640,11 +728,7 @@ pub(super) fn report(data: &Fig13Data<'_>) -> FigureReport {
         ),
         ramp_sentence(data),
     ];
-    let fixed_best = data
-        .fixed
-        .iter()
-        .max_by(|a, b| a.mean_power_w.total_cmp(&b.mean_power_w));
-    if let Some(b) = fixed_best {
+    if let Some(b) = data.best_fixed() {
         ours.push(format!(
             "Best fixed c_PTO of the sweep: {} N m s/rad, mean power {} W ({}).",
             draw::num(b.c_pto),
@@ -652,9 +736,62 @@ pub(super) fn report(data: &Fig13Data<'_>) -> FigureReport {
             classes::regime_text(b)
         ));
     }
+    ours.extend(bounds_sentence(data));
     let checks = PaperChecks::of(data);
     ours.push(checks.sentence());
     FigureReport::new(13, TITLE, PAPER, ours, Verdict::from_checks(&checks.all()))
+}
+
+/// What continuation finds around the optima: the bifurcations bounding the ramp
+/// optimum's orbit with their margins and multipliers, and the best fixed value's margin.
+fn bounds_sentence(data: &Fig13Data<'_>) -> Option<String> {
+    let opt = data.optimum()?;
+    let b = match data.ramp_bounds.as_ref()? {
+        Ok(b) => b,
+        Err(e) => {
+            return Some(format!(
+                "No continuation from the ramp's optimum (c_PTO = {}): {e}.",
+                draw::num(opt.c_pto)
+            ));
+        }
+    };
+    let side = |x: &Option<BoundingBifurcation>, dir: &str| match x {
+        Some(x) => format!(
+            "{dir} by a {} (multipliers {})",
+            bounds::margin_text(x),
+            bounds::multipliers_text(x)
+        ),
+        None => format!(
+            "{dir} by nothing within 0–{} N m s/rad",
+            draw::num(data.c_max)
+        ),
+    };
+    let motion = if b.winding != 0 {
+        "rotating"
+    } else {
+        "oscillating"
+    };
+    let mut text = format!(
+        "Continuation (shooting, Floquet multipliers) from the steady state at the ramp's \
+         optimum, c_PTO = {}: its {motion} orbit of period {} is bounded below {}, and above {}.",
+        draw::num(opt.c_pto),
+        b.forcing_periods,
+        side(&b.below, "").trim_start(),
+        side(&b.above, "").trim_start(),
+    );
+    if let (Some((c, Ok(f))), Some(above)) = (&data.fixed_bounds, &b.above)
+        && let Some(fa) = &f.above
+        && (fa.param - above.param).abs() <= 1e-6 * above.param.abs().max(1.0)
+    {
+        text.push_str(&format!(
+            " The best fixed value, {}, lies {} N m s/rad ({:.2} %) below the same {}.",
+            draw::num(*c),
+            draw::num(fa.margin),
+            100.0 * fa.margin_relative,
+            fa.kind
+        ));
+    }
+    Some(text)
 }
 
 /// Touching spans merged.
@@ -728,6 +865,31 @@ mod tests {
         }
     }
 
+    fn bifurcation(kind: &'static str, param: f64, from: f64) -> BoundingBifurcation {
+        BoundingBifurcation {
+            kind,
+            param,
+            c_pto: param,
+            margin: param - from,
+            margin_relative: (param - from) / from,
+            multipliers: vec![[1.0, 0.0], [2.5e-5, 0.0]],
+        }
+    }
+
+    /// The orbit at `c` between a branch point at 2,500 and a fold `fold` above it.
+    fn orbit_bounds(c: f64, fold: f64) -> OrbitBounds {
+        OrbitBounds {
+            param: c,
+            forcing_periods: 1,
+            winding: -1,
+            stable: true,
+            multipliers: vec![[0.1, 0.0], [1e-4, 0.0]],
+            below: Some(bifurcation("branch-point", 2500.0, c)),
+            above: Some(bifurcation("fold", c + fold, c)),
+        }
+    }
+
+    /// The ramp peaking at `peak_c`, its orbit folding 30 N m s/rad above it.
     fn data(fixed: &[RegimeReport], peak_c: f64) -> Fig13Data<'_> {
         Fig13Data {
             ramp: ramp(peak_c),
@@ -735,6 +897,8 @@ mod tests {
             c_max: 20_000.0,
             c_step: 1000.0,
             ramp_cycles: 1000,
+            ramp_bounds: Some(Ok(orbit_bounds(peak_c, 30.0))),
+            fixed_bounds: None,
         }
     }
 
@@ -761,10 +925,49 @@ mod tests {
         );
         assert_eq!(
             r.ours[3],
+            "Continuation (shooting, Floquet multipliers) from the steady state at the ramp's \
+             optimum, c_PTO = 6000: its rotating orbit of period 1 is bounded below by a \
+             branch-point at c_PTO = 2500.00 (-3500 N m s/rad, -58.33 %) (multipliers \
+             1.000000, 2.5e-5), and above by a fold at c_PTO = 6030.00 (+30 N m s/rad, +0.50 %) \
+             (multipliers 1.000000, 2.5e-5)."
+        );
+        assert_eq!(
+            r.ours[4],
             "Paper vs ours: chaotic at c_PTO = 0 — yes; periodic rotation with 1 branch \
              between 2,000 and 6,000 — yes; chaos again between 6,000 and 8,000 — yes; \
-             periodic beyond 8,000 — yes (12 of 12 values); optimum within rotation — yes."
+             periodic beyond 8,000 — yes (12 of 12 values); optimum within rotation — yes; \
+             close to the boundary — yes (a fold of its orbit 0.50 % above it)."
         );
+    }
+
+    /// The best fixed value's margin to the same fold; a fold far above, or none, is not
+    /// "close to the boundary"; a failed continuation is said.
+    #[test]
+    fn the_margin_to_the_fold_bounding_the_optimum() {
+        let f = fixed();
+        let mut d = data(&f, 6000.0);
+        d.fixed_bounds = Some((5000.0, Ok(orbit_bounds(5000.0, 1030.0))));
+        let r = report(&d);
+        assert!(
+            r.ours[3].ends_with(
+                " The best fixed value, 5000, lies 1030 N m s/rad (20.60 %) below the same fold."
+            ),
+            "{}",
+            r.ours[3]
+        );
+        d.ramp_bounds = Some(Ok(orbit_bounds(6000.0, 600.0)));
+        let r = report(&d);
+        assert_eq!(r.verdict, Verdict::Partly);
+        assert!(
+            r.ours[4].ends_with("close to the boundary — no (its orbit folds 10.00 % above it).")
+        );
+        d.ramp_bounds = Some(Err("not periodic".to_owned()));
+        let r = report(&d);
+        assert_eq!(
+            r.ours[3],
+            "No continuation from the ramp's optimum (c_PTO = 6000): not periodic."
+        );
+        assert!(r.ours[4].ends_with("— no (no fold of its orbit above it found)."));
     }
 
     #[test]
@@ -773,7 +976,7 @@ mod tests {
         let r = report(&data(&f, 12_000.0));
         assert_eq!(r.verdict, Verdict::Partly);
         assert!(r.ours[1].contains("peaks at 5000 W at c_PTO = 12000 N m s/rad (not in rotation)"));
-        assert!(r.ours[3].ends_with("optimum within rotation — no."));
+        assert!(r.ours[4].contains("optimum within rotation — no;"));
     }
 
     #[test]
@@ -784,7 +987,7 @@ mod tests {
         }
         let r = report(&data(&f, 6000.0));
         assert_eq!(r.verdict, Verdict::Partly);
-        assert!(r.ours[3].contains("chaos again between 6,000 and 8,000 — no;"));
+        assert!(r.ours[4].contains("chaos again between 6,000 and 8,000 — no;"));
         assert!(r.ours[0].contains("; 6000–7000: 4 branches (4 of ε̇_a); 8000–20000"));
     }
 
@@ -795,13 +998,13 @@ mod tests {
         let r = report(&data(&f, 6000.0));
         assert_eq!(r.verdict, Verdict::Agrees);
         assert!(
-            r.ours[3]
+            r.ours[4]
                 .contains("periodic beyond 8,000 — yes (11 of 12 values; not periodic at 15000)")
         );
         f[16] = regime(16_000.0, None, false, 1000.0, 0.1);
         let r = report(&data(&f, 6000.0));
         assert_eq!(r.verdict, Verdict::Partly);
-        assert!(r.ours[3].contains("— no (10 of 12 values; not periodic at 15000, 16000)"));
+        assert!(r.ours[4].contains("— no (10 of 12 values; not periodic at 15000, 16000)"));
     }
 
     #[test]
@@ -824,9 +1027,11 @@ mod tests {
             Verdict::Partly,
             "chaotic at 0 and at 6000–8000 hold"
         );
-        let r = report(&data(&[], 12_000.0));
+        let mut d = data(&[], 12_000.0);
+        d.ramp_bounds = None;
+        let r = report(&d);
         assert_eq!(r.verdict, Verdict::Differs);
-        assert_eq!(r.ours.len(), 3, "no best fixed c_PTO without a sweep");
+        assert_eq!(r.ours.len(), 3, "no best fixed c_PTO, no bounds");
     }
 
     #[test]

@@ -16,7 +16,8 @@
 //! [`make_all`] then writes `README.md` beside the figures from those reports
 //! (`readme`), so the text is regenerated with the images and never claims more than
 //! the run found. Every file is written under a temporary name and renamed when
-//! complete; [`file_names`] lists them.
+//! complete; [`file_names`] lists them (with the one figure that is not the paper's: the
+//! basins of Fig. 7's coexisting attractors at 0.3 Hz, `fig07-basins.png`).
 //!
 //! Two settings: the paper's ([`Settings::full`]: 30,000 s chirps for 13 amplitudes,
 //! 25 × 13 ramp cases of 2,000 periods) and a coarse one for CI ([`Settings::quick`]:
@@ -24,6 +25,7 @@
 //! parallel with rayon; every case is computed independently, so the figures do not
 //! depend on the number of threads.
 
+mod bounds;
 pub(crate) mod classes;
 mod fig04;
 mod fig05;
@@ -151,11 +153,27 @@ fn drawn<D>(
     Ok(report(&data))
 }
 
-/// The file names [`make_all`] writes (the PNGs, then `README.md`).
+/// The figures' further PNGs, not in the paper: the basins of the coexisting attractors
+/// of Fig. 7's 0.3 Hz case.
+const EXTRA_FILES: [(u8, &str); 1] = [(7, fig07::BASINS_FILE)];
+
+/// The further PNGs of figure `n`.
+fn extra_files(n: u8) -> Vec<&'static str> {
+    EXTRA_FILES
+        .iter()
+        .filter(|(m, _)| *m == n)
+        .map(|(_, f)| *f)
+        .collect()
+}
+
+/// The file names [`make_all`] writes (the PNGs, each figure's own then its further ones,
+/// then `README.md`).
 pub fn file_names() -> Vec<String> {
     FIGURES
         .iter()
-        .map(|&(n, _)| file_name(n))
+        .flat_map(|&(n, _)| {
+            std::iter::once(file_name(n)).chain(extra_files(n).into_iter().map(str::to_owned))
+        })
         .chain(std::iter::once("README.md".to_owned()))
         .collect()
 }

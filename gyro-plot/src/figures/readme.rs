@@ -96,7 +96,8 @@ fn introduction(run: &RunSummary<'_>) -> String {
         "Settings: chirps {} s over periods 3–15 s (frequency linear in time), up-chirp \
          amplitudes {}°; c_PTO ramps 0 → {} N m s/rad over {} forcing periods on periods \
          {} s × amplitudes {}° (Fig. 13: {} periods); fixed-c_PTO sweeps every {} N m s/rad \
-         with {} transient + {} window periods (Lyapunov exponent over {} periods).\n",
+         with {} transient + {} window periods (Lyapunov exponent over {} periods); the \
+         0.3 Hz basins of Fig. 7 over {} × {} initial states.\n",
         num(s.chirp_duration),
         list(&s.chirp_amplitudes),
         num(s.c_max),
@@ -108,6 +109,8 @@ fn introduction(run: &RunSummary<'_>) -> String {
         s.regime.transient_periods,
         s.regime.window_periods,
         s.regime.lyapunov_periods,
+        s.basin_cells,
+        s.basin_cells,
     );
     out
 }
@@ -145,6 +148,9 @@ fn figure_section(r: &FigureReport) -> String {
     let _ = writeln!(out, "<a id=\"fig-{}\"></a>\n", r.number);
     let _ = writeln!(out, "## Fig. {} — {}\n", r.number, r.title);
     let _ = writeln!(out, "![Fig. {}]({})\n", r.number, r.file);
+    for f in &r.extra_files {
+        let _ = writeln!(out, "![Fig. {} ({f})]({f})\n", r.number);
+    }
     let _ = writeln!(out, "**Paper:** {}\n", r.paper);
     let _ = writeln!(out, "**Ours** ({}):\n", r.verdict);
     for line in &r.ours {

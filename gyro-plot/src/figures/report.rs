@@ -59,6 +59,8 @@ pub struct FigureReport {
     pub number: u8,
     /// The PNG, relative to the output directory (`fig04.png`).
     pub file: String,
+    /// Further PNGs of the figure, shown under it (`fig07-basins.png`).
+    pub extra_files: Vec<String>,
     /// A short title.
     pub title: String,
     /// What the paper says about it (quoted, abridged).
@@ -87,6 +89,10 @@ impl FigureReport {
         FigureReport {
             number,
             file: super::file_name(number),
+            extra_files: super::extra_files(number)
+                .iter()
+                .map(|f| (*f).to_owned())
+                .collect(),
             title: title.to_owned(),
             paper: paper.to_owned(),
             ours,

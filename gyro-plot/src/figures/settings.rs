@@ -30,6 +30,8 @@ pub struct Settings {
     pub regime: RegimeOptions,
     /// Forcing periods of the long harmonic runs behind the phase portraits of Fig. 8.
     pub phase_periods: usize,
+    /// Cells per side of the grid of initial states of Fig. 7's 0.3 Hz basins.
+    pub basin_cells: usize,
 }
 
 impl Settings {
@@ -47,6 +49,7 @@ impl Settings {
             c_step: 250.0,
             regime: RegimeOptions::default(),
             phase_periods: 2000,
+            basin_cells: 40,
         }
     }
 
@@ -67,6 +70,7 @@ impl Settings {
                 ..RegimeOptions::default()
             },
             phase_periods: 300,
+            basin_cells: 8,
         }
     }
 

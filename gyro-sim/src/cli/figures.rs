@@ -15,7 +15,7 @@ use super::CliError;
 /// The flags of `gyro-sim figures`.
 #[derive(Debug, Args)]
 pub struct FiguresArgs {
-    /// The directory the PNGs (fig04.png … fig14.png) and README.md go to; created if
+    /// The directory the PNGs (fig04.png … fig14.png, fig07-basins.png) and README.md go to; created if
     /// missing.
     #[arg(long, value_name = "DIR", required_unless_present = "list_files")]
     pub out_dir: Option<PathBuf>,
@@ -99,6 +99,7 @@ mod tests {
         FigureReport {
             number,
             file: format!("fig{number:02}.png"),
+            extra_files: Vec::new(),
             title: String::new(),
             paper: String::new(),
             ours: Vec::new(),
