@@ -360,7 +360,8 @@ pub struct BoundingBifurcation {
 }
 
 /// The first bifurcation on each side of an orbit along its branch: where the orbit, as
-/// the parameter moves away, loses its stability or ceases to exist.
+/// the parameter moves away, loses its stability or ceases to exist. (Each side's is the
+/// nearer of the first bifurcations met following the branch each way that lie on it.)
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct OrbitBounds {
     /// The orbit's parameter.
@@ -373,9 +374,9 @@ pub struct OrbitBounds {
     pub stable: bool,
     /// Its Floquet multipliers, `[re, im]`.
     pub multipliers: Vec<Complex>,
-    /// The first bifurcation following the branch toward smaller values, within the range.
+    /// The nearest bifurcation below the orbit's parameter, within the range.
     pub below: Option<BoundingBifurcation>,
-    /// The first toward larger values.
+    /// The nearest above it.
     pub above: Option<BoundingBifurcation>,
 }
 
@@ -428,14 +429,26 @@ pub fn bounding_bifurcations(
         }))
     };
     let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    // Each way's first bifurcation, sorted by the side it lies on: a branch that leaves
+    // toward one end can turn (its orbit there nearly vertical in the parameter) and meet
+    // its bifurcation on the other side.
+    let found = [first(lo.min(p0))?, first(hi.max(p0))?];
+    let nearest_on = |below: bool| {
+        found
+            .iter()
+            .flatten()
+            .filter(|b| (b.margin < 0.0) == below)
+            .min_by(|a, b| a.margin.abs().total_cmp(&b.margin.abs()))
+            .cloned()
+    };
     Ok(OrbitBounds {
         param: p0,
         forcing_periods: family.forcing_periods,
         winding: family.winding,
         stable: orbit.is_stable(),
         multipliers: orbit.multipliers.clone(),
-        below: first(lo.min(p0))?,
-        above: first(hi.max(p0))?,
+        below: nearest_on(true),
+        above: nearest_on(false),
     })
 }
 

@@ -1,7 +1,10 @@
 //! The paper's studies, as library functions that the commands and the figures share:
 //! the steady regime of one harmonic case ([`regime`]), PTO damping sweeps with fixed
 //! values or a slow ramp ([`sweep`]), responses to chirps ([`chirp_map`]) and the map of
-//! the best mean power over periods and amplitudes ([`power_map`]).
+//! the best mean power over periods and amplitudes ([`power_map`]); and beyond the paper,
+//! the coexisting attractors of a case and their basins ([`attractors`]) and the
+//! continuation of its periodic orbits with their Floquet multipliers and bifurcations
+//! ([`continuation`]).
 //!
 //! Sweeps run their cases in parallel with rayon. Every case is computed independently
 //! of the others and collected in input order, so the results do not depend on the

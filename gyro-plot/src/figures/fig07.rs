@@ -353,9 +353,11 @@ fn basins_sentences(b: &Fig07Basins) -> (Vec<String>, bool) {
         .enumerate()
         .map(|(k, a)| {
             let strobe: Vec<String> = a.eps_dot_strobe.iter().map(|v| format!("{v:.3}")).collect();
-            let mu = a.floquet_multipliers.as_ref().map_or(String::new(), |m| {
-                format!(", |μ|max {:.3}", m[0][0].hypot(m[0][1]))
-            });
+            let mu = match (&a.floquet_multipliers, a.branches) {
+                (Some(m), _) => format!(", |μ|max {:.3}", m[0][0].hypot(m[0][1])),
+                (None, Some(_)) => ", not confirmed by shooting".to_owned(),
+                (None, None) => String::new(),
+            };
             format!(
                 "{} {} ({}{mu}), {} ({} of {n})",
                 attractors_plot::name(k),
