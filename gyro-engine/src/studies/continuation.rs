@@ -17,8 +17,8 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{
-    Bifurcation, Branch, BranchEnd, BranchPoint, Complex, ContinuationOptions, Family, Orbit,
-    Shooting, ShootingError, Variational, continue_branch, flow, shoot, switch_at_period_doubling,
+    Branch, BranchPoint, Complex, ContinuationOptions, Family, Orbit, Shooting, ShootingError,
+    Variational, continue_branch, flow, shoot, switch_at_period_doubling,
 };
 use serde::Serialize;
 
@@ -34,6 +34,9 @@ pub enum Parameter {
 }
 
 impl Parameter {
+    /// Every parameter.
+    pub const ALL: [Parameter; 3] = [Parameter::CPto, Parameter::Period, Parameter::PitchDeg];
+
     /// `c-pto`, `period`, `pitch-deg` (the CLI's names).
     pub fn name(self) -> &'static str {
         match self {
@@ -41,6 +44,32 @@ impl Parameter {
             Parameter::Period => "period",
             Parameter::PitchDeg => "pitch-deg",
         }
+    }
+
+    /// One line on what it is, with its unit.
+    pub fn about(self) -> &'static str {
+        match self {
+            Parameter::CPto => "the PTO damping c_PTO, N m s/rad",
+            Parameter::Period => "the forcing period T, s",
+            Parameter::PitchDeg => "the pitch amplitude θ_a, degrees",
+        }
+    }
+}
+
+impl std::str::FromStr for Parameter {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Parameter::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("expected c-pto, period or pitch-deg, found {s}"))
+    }
+}
+
+impl std::fmt::Display for Parameter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -106,15 +135,16 @@ impl ContinuationSettings {
     }
 }
 
-/// The gyro in one harmonic case, with its Jacobian: a [`Variational`] system.
-struct GyroAt<'a> {
-    model: &'a Equations,
-    jacobian: &'a Jacobian,
-    waves: Harmonic,
-    c_pto: f64,
+/// The gyro in one harmonic case, with its Jacobian: a [`Variational`] system (also what
+/// the attractor census shoots its periodic steady states with).
+pub(crate) struct GyroAt<'a, M: ?Sized> {
+    pub model: &'a M,
+    pub jacobian: &'a Jacobian,
+    pub waves: Harmonic,
+    pub c_pto: f64,
 }
 
-impl Variational<2> for GyroAt<'_> {
+impl<M: EquationOfMotion + Sync + ?Sized> Variational<2> for GyroAt<'_, M> {
     fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
         let m = self.waves.motion(t);
         [y[1], self.model.eps_ddot(y[0], y[1], &m, self.c_pto)]
@@ -147,9 +177,9 @@ impl GyroFamily<'_> {
 }
 
 impl<'a> Family<2> for GyroFamily<'a> {
-    type System = GyroAt<'a>;
+    type System = GyroAt<'a, Equations>;
 
-    fn at(&self, p: f64) -> Result<GyroAt<'a>, String> {
+    fn at(&self, p: f64) -> Result<GyroAt<'a, Equations>, String> {
         let c = self.case.at(self.parameter, p);
         if !(c.c_pto.is_finite() && c.c_pto >= 0.0) {
             return Err(format!("c_PTO = {} is not a damping", c.c_pto));
@@ -196,11 +226,13 @@ pub struct OrbitPoint {
 /// A located bifurcation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BifurcationPoint {
-    /// `fold`, `period-doubling` or `neimark-sacker`.
+    /// `fold`, `period-doubling`, `neimark-sacker` or `branch-point`.
     pub kind: &'static str,
     /// The orbit there.
     #[serde(flatten)]
     pub orbit: OrbitPoint,
+    /// The index in the branch's `points` of the point after which it lies.
+    pub after_point: usize,
 }
 
 /// One continued branch.
@@ -210,7 +242,9 @@ pub struct BranchReport {
     pub forcing_periods: usize,
     /// Turns of ε per orbit period (0 for an oscillation).
     pub winding: i64,
-    /// Why it ended: `reached`, `out-of-bounds`, `step-too-small`, `max-points`.
+    /// Why it ended: `reached`, `out-of-bounds`, `step-too-small`, `max-points`,
+    /// `bifurcation-limit`, or `period-doubling` (it is a doubled branch, and met the
+    /// period doubling it was born at).
     pub end: &'static str,
     /// Its orbits, along the branch.
     pub points: Vec<OrbitPoint>,
@@ -244,23 +278,9 @@ pub fn continuation(
     case: &Case,
     settings: &ContinuationSettings,
 ) -> Result<ContinuationReport, StudyError> {
-    let options = Options::with_tolerances(settings.tol, settings.tol);
-    let (k, m, y0) = starting_orbit(model, case, settings)?;
-    let family = GyroFamily {
-        model,
-        jacobian,
-        case: *case,
-        parameter: settings.parameter,
-        forcing_periods: k,
-        winding: m,
-        options,
-    };
-    let p0 = settings.from;
-    let sys = family.at(p0).map_err(StudyError::Continuation)?;
-    let start = shoot::<_, 2, 7>(&sys, &family.shooting(p0, 1), y0)?;
-    let mut opts = ContinuationOptions::new(settings.from, settings.to);
-    opts.p_scale = settings.from.abs().max(settings.to.abs()).max(1.0);
-    let first = continue_branch::<_, 2, 7>(&family, 1, start, p0, &opts)?;
+    let (family, start) = start(model, jacobian, case, settings)?;
+    let opts = options(settings.from, settings.to);
+    let first = continue_branch::<_, 2, 7>(&family, 1, start, settings.from, &opts)?;
     let mut queue = vec![first];
     let mut done: Vec<Branch<2>> = Vec::new();
     while let Some(b) = queue.pop() {
@@ -287,6 +307,148 @@ pub fn continuation(
     Ok(ContinuationReport {
         parameter: settings.parameter.name(),
         branches,
+    })
+}
+
+/// The continuation's settings from `from` to `to`: [`ContinuationOptions::new`] with the
+/// parameter scaled by the larger end (at least 1).
+fn options(from: f64, to: f64) -> ContinuationOptions {
+    let mut opts = ContinuationOptions::new(from, to);
+    opts.p_scale = from.abs().max(to.abs()).max(1.0);
+    opts
+}
+
+/// The family of the starting simulation's orbit and that orbit, converged by shooting at
+/// `settings.from`.
+fn start<'a>(
+    model: &'a Equations,
+    jacobian: &'a Jacobian,
+    case: &Case,
+    settings: &ContinuationSettings,
+) -> Result<(GyroFamily<'a>, Orbit<2>), StudyError> {
+    let (k, m, y0) = starting_orbit(model, case, settings)?;
+    let family = GyroFamily {
+        model,
+        jacobian,
+        case: *case,
+        parameter: settings.parameter,
+        forcing_periods: k,
+        winding: m,
+        options: Options::with_tolerances(settings.tol, settings.tol),
+    };
+    let p0 = settings.from;
+    let sys = family.at(p0).map_err(StudyError::Continuation)?;
+    let orbit = shoot::<_, 2, 7>(&sys, &family.shooting(p0, 1), y0)?;
+    Ok((family, orbit))
+}
+
+/// A bifurcation met along an orbit's branch, and how far it is from the orbit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BoundingBifurcation {
+    /// `fold`, `period-doubling`, `neimark-sacker` or `branch-point`.
+    pub kind: &'static str,
+    /// The parameter there.
+    pub param: f64,
+    /// c_PTO there, N m s/rad.
+    pub c_pto: f64,
+    /// Its parameter less the orbit's (negative below it), in the parameter's unit.
+    pub margin: f64,
+    /// The margin over the orbit's parameter (`margin / |p|`; the margin itself at p = 0).
+    pub margin_relative: f64,
+    /// The Floquet multipliers there, `[re, im]`.
+    pub multipliers: Vec<Complex>,
+}
+
+/// The first bifurcation on each side of an orbit along its branch: where the orbit, as
+/// the parameter moves away, loses its stability or ceases to exist. (Each side's is the
+/// nearer of the first bifurcations met following the branch each way that lie on it.)
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitBounds {
+    /// The orbit's parameter.
+    pub param: f64,
+    /// The orbit's period in forcing periods.
+    pub forcing_periods: usize,
+    /// Its winding (turns of ε per orbit period).
+    pub winding: i64,
+    /// Whether the orbit is stable.
+    pub stable: bool,
+    /// Its Floquet multipliers, `[re, im]`.
+    pub multipliers: Vec<Complex>,
+    /// The nearest bifurcation below the orbit's parameter, within the range.
+    pub below: Option<BoundingBifurcation>,
+    /// The nearest above it.
+    pub above: Option<BoundingBifurcation>,
+}
+
+impl OrbitBounds {
+    /// The nearer of the two (below on a tie).
+    pub fn nearest(&self) -> Option<&BoundingBifurcation> {
+        match (&self.below, &self.above) {
+            (Some(b), Some(a)) if a.margin.abs() < b.margin.abs() => Some(a),
+            (Some(b), _) => Some(b),
+            (None, a) => a.as_ref(),
+        }
+    }
+}
+
+/// The bifurcations bounding the orbit that the starting simulation of `settings` (at
+/// `settings.from`; `settings.to` is not used) reaches, searched for by continuation
+/// toward both ends of `range`:
+/// each way the branch is followed to its first bifurcation (past a fold it would go on
+/// along the unstable orbits, which the orbit at `from` does not meet).
+///
+/// # Errors
+/// As [`continuation`]'s: the starting simulation is not periodic, shooting fails.
+pub fn bounding_bifurcations(
+    model: &Equations,
+    jacobian: &Jacobian,
+    case: &Case,
+    settings: &ContinuationSettings,
+    range: (f64, f64),
+) -> Result<OrbitBounds, StudyError> {
+    let (family, orbit) = start(model, jacobian, case, settings)?;
+    let p0 = settings.from;
+    let first = |to: f64| -> Result<Option<BoundingBifurcation>, StudyError> {
+        if to == p0 {
+            return Ok(None);
+        }
+        let mut opts = options(p0, to);
+        opts.max_bifurcations = 1;
+        let b = continue_branch::<_, 2, 7>(&family, 1, orbit.clone(), p0, &opts)?;
+        let b = report(&family, &b)?;
+        Ok(b.bifurcations.into_iter().next().map(|x| {
+            let margin = x.orbit.param - p0;
+            BoundingBifurcation {
+                kind: x.kind,
+                param: x.orbit.param,
+                c_pto: x.orbit.c_pto,
+                margin,
+                margin_relative: if p0 == 0.0 { margin } else { margin / p0.abs() },
+                multipliers: x.orbit.multipliers,
+            }
+        }))
+    };
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    // Each way's first bifurcation, sorted by the side it lies on: a branch that leaves
+    // toward one end can turn (its orbit there nearly vertical in the parameter) and meet
+    // its bifurcation on the other side.
+    let found = [first(lo.min(p0))?, first(hi.max(p0))?];
+    let nearest_on = |below: bool| {
+        found
+            .iter()
+            .flatten()
+            .filter(|b| (b.margin < 0.0) == below)
+            .min_by(|a, b| a.margin.abs().total_cmp(&b.margin.abs()))
+            .cloned()
+    };
+    Ok(OrbitBounds {
+        param: p0,
+        forcing_periods: family.forcing_periods,
+        winding: family.winding,
+        stable: orbit.is_stable(),
+        multipliers: orbit.multipliers.clone(),
+        below: nearest_on(true),
+        above: nearest_on(false),
     })
 }
 
@@ -338,29 +500,53 @@ fn starting_orbit(
 }
 
 /// A branch as the JSON prints it: each orbit's strobe values, multipliers and power.
+///
+/// A fold of a branch of K forcing periods (K even) where the orbit's ε̇_m cycle repeats
+/// after K/2 periods is the period doubling of the orbit of K/2 periods at which this
+/// branch is born, seen from the doubled branch (the orbit and its copy K/2 periods later
+/// meet there, and the branch turns onto that copy): it is reported as a period doubling
+/// and the branch ends there (`end: "period-doubling"`), since beyond it the points
+/// retrace the same orbits.
 fn report(family: &GyroFamily<'_>, b: &Branch<2>) -> Result<BranchReport, StudyError> {
     let point = |p: &BranchPoint<2>| orbit_point(family, b.multiple, p);
+    let mut points: Vec<OrbitPoint> = b.points.iter().map(point).collect::<Result<_, _>>()?;
+    let mut bifurcations = Vec::with_capacity(b.bifurcations.len());
+    let mut end = b.end.name();
+    for x in &b.bifurcations {
+        let orbit = point(&x.point)?;
+        let born_here = x.kind.name() == "fold" && repeats_at_half(&orbit.eps_dot_strobe);
+        bifurcations.push(BifurcationPoint {
+            kind: if born_here {
+                "period-doubling"
+            } else {
+                x.kind.name()
+            },
+            orbit,
+            after_point: x.after,
+        });
+        if born_here {
+            points.truncate(x.after + 1);
+            end = "period-doubling";
+            break;
+        }
+    }
     Ok(BranchReport {
         forcing_periods: family.forcing_periods * b.multiple,
         winding: family.winding * b.multiple as i64,
-        end: match b.end {
-            BranchEnd::Reached => "reached",
-            BranchEnd::OutOfBounds => "out-of-bounds",
-            BranchEnd::StepTooSmall => "step-too-small",
-            BranchEnd::MaxPoints => "max-points",
-        },
-        points: b.points.iter().map(point).collect::<Result<_, _>>()?,
-        bifurcations: b
-            .bifurcations
-            .iter()
-            .map(|x: &Bifurcation<2>| {
-                Ok(BifurcationPoint {
-                    kind: x.kind.name(),
-                    orbit: point(&x.point)?,
-                })
-            })
-            .collect::<Result<_, StudyError>>()?,
+        end,
+        points,
+        bifurcations,
     })
+}
+
+/// Whether an even cycle of ε̇_m repeats after half its length, to 0.1 % of its largest
+/// value.
+fn repeats_at_half(strobe: &[f64]) -> bool {
+    let k = strobe.len();
+    let scale = strobe.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    k >= 2
+        && k.is_multiple_of(2)
+        && (0..k / 2).all(|i| (strobe[i] - strobe[i + k / 2]).abs() <= 1e-3 * scale)
 }
 
 fn orbit_point(
@@ -465,5 +651,96 @@ mod tests {
         );
         let after = b.points.last().unwrap();
         assert!(!after.stable && after.param < f.param, "{after:?}");
+    }
+
+    /// At 0.3 Hz, 8°, the coexisting orbits of c_PTO = 0 do not last: the paper's period-2
+    /// orbit (ε̇_m 1.744, −1.279 rad/s) folds at c_PTO ≈ 40.8 N m s/rad, and the period-4
+    /// orbit of the largest basin is born at c_PTO ≈ 2.17 by a period doubling (its ε̇_m
+    /// pairs meet there: the branch, followed from 0, turns onto its own copy two periods
+    /// later, so it is reported as that period doubling and ends there).
+    #[test]
+    fn the_coexisting_orbits_at_0_3_hz_end_at_small_dampings() {
+        let (model, jac) = gyro();
+        let case = Case {
+            amplitude_deg: [0.0, 8.0, 0.0],
+            period: 1.0 / 0.3,
+            c_pto: 0.0,
+        };
+        let run = |state: [f64; 2], to: f64| {
+            let settings = ContinuationSettings {
+                from_state: state,
+                max_branches: 1,
+                ..ContinuationSettings::new(Parameter::CPto, 0.0, to)
+            };
+            continuation(&model, &jac, &case, &settings)
+                .unwrap()
+                .branches
+                .remove(0)
+        };
+        let p2 = run([-2.3039761421335987, -2.410832017708941], 60.0);
+        assert_eq!(p2.forcing_periods, 2);
+        let s = &p2.points[0].eps_dot_strobe;
+        assert!(
+            (s[0] + 1.2793).abs() < 1e-3 && (s[1] - 1.7439).abs() < 1e-3,
+            "{s:?}"
+        );
+        let kinds: Vec<(&str, f64)> = p2
+            .bifurcations
+            .iter()
+            .map(|b| (b.kind, b.orbit.param))
+            .collect();
+        assert_eq!(kinds.len(), 1, "{kinds:?}");
+        assert_eq!(kinds[0].0, "fold");
+        assert!((kinds[0].1 - 40.8).abs() < 0.1, "{kinds:?}");
+        let p4 = run([-1.5185779787361506, 0.9225013156243929], 300.0);
+        assert_eq!((p4.forcing_periods, p4.end), (4, "period-doubling"));
+        let b = &p4.bifurcations[0];
+        assert_eq!(b.kind, "period-doubling");
+        assert!((2.1..2.2).contains(&b.orbit.param), "{}", b.orbit.param);
+        assert!(
+            repeats_at_half(&b.orbit.eps_dot_strobe),
+            "{:?}",
+            b.orbit.eps_dot_strobe
+        );
+        assert!(
+            p4.points
+                .iter()
+                .all(|p| p.stable && p.param <= b.orbit.param)
+        );
+    }
+
+    #[test]
+    fn cycles_that_repeat_at_half_their_length() {
+        assert!(repeats_at_half(&[3.0, -2.0, 3.001, -2.0]));
+        assert!(!repeats_at_half(&[3.0, -2.0, 3.1, -2.0]));
+        assert!(!repeats_at_half(&[3.0, -2.0, 3.0]));
+    }
+
+    /// The best fixed c_PTO of the paper's sweep at T = 5 s, 8° (5,750, where the rotating
+    /// orbit gives 11.58 kW) is bounded above by that fold and below by a branch point:
+    /// the multiplier that reaches +1 at the fold passes +1 there too (rising as c_PTO
+    /// falls), but the branch goes straight on into unstable rotations. The paper's
+    /// ramp finds rotation from c_PTO ≈ 3,360 (figures/README.md, Fig. 13).
+    #[test]
+    fn the_optimum_at_five_seconds_lies_between_a_branch_point_and_the_fold() {
+        let (model, jac) = gyro();
+        let case = Case {
+            amplitude_deg: [0.0, 8.0, 0.0],
+            period: 5.0,
+            c_pto: 5750.0,
+        };
+        let settings = ContinuationSettings::new(Parameter::CPto, 5750.0, 5750.0);
+        let b = bounding_bifurcations(&model, &jac, &case, &settings, (0.0, 20000.0)).unwrap();
+        assert!(b.stable && b.winding != 0, "{b:?}");
+        let above = b.above.as_ref().expect("a bifurcation above");
+        assert_eq!(above.kind, "fold");
+        assert!((above.param - 5890.05).abs() < 0.1, "{above:?}");
+        assert!((above.margin - (above.param - 5750.0)).abs() < 1e-9);
+        assert!((above.margin_relative - above.margin / 5750.0).abs() < 1e-12);
+        let below = b.below.as_ref().expect("a bifurcation below");
+        assert_eq!(below.kind, "branch-point", "{below:?}");
+        assert!((2880.0..3285.0).contains(&below.param), "{below:?}");
+        assert!((below.multipliers[0][0] - 1.0).abs() < 1e-6, "{below:?}");
+        assert_eq!(b.nearest(), Some(above));
     }
 }

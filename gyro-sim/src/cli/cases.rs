@@ -483,7 +483,7 @@ impl Group {
                 Some(&c) => json_of(&p.fixed(c)?),
                 None => {
                     let r = p.ramp(p.ramp_periods.unwrap_or(0))?;
-                    json_of(&p.ramp_json(&r))
+                    json_of(&p.ramp_json(&r, p.bounds(r.optimum).as_ref()))
                 }
             },
         }
@@ -523,7 +523,10 @@ impl Group {
                 let optimum: Option<SweepOptimum> =
                     best(numbers.iter().map(|q| (q.c_pto, q.mean_power_w)));
                 let ramp = metrics.get(steps);
-                to_json(name, &p.json(fixed, optimum, ramp))
+                // The fixed optimum's bounding bifurcations, found here as sweep-pto finds
+                // them (a continuation from the optimum: seconds at most).
+                let bounds = p.bounds(optimum);
+                to_json(name, &p.json(fixed, optimum, bounds.as_ref(), ramp))
             }
         }
     }

@@ -9,6 +9,10 @@
 //!   tolerance flags, value lists like `4:16:1`, the progress bar over cases);
 //! * [`cases`] — case lists: `gyro-sim cases`, `run-cases`, `merge` (a study's cases as
 //!   JSON lines, run in shards with resume, merged back into the study's output);
+//! * [`attractors`], [`basins`] — the coexisting attractors of a harmonic case and their
+//!   basins (`gyro-sim attractors`, `basins`); [`continuation`] — periodic orbits followed
+//!   in a parameter with their Floquet multipliers and bifurcations; [`csv_out`] — a
+//!   study's `--out FILE.csv`;
 //! * [`progress`] — the progress bar on stderr.
 //!
 //! [`parse`] and [`Invocation`] let another front end (the Python package) run the same
@@ -20,9 +24,13 @@
 //! as clap prints them; `--help` and `--version` exit 0.
 
 pub mod args;
+pub mod attractors;
+pub mod basins;
 pub mod budget;
 pub mod cases;
 pub mod chirp_map;
+pub mod continuation;
+pub mod csv_out;
 pub mod figures;
 pub mod outputs;
 pub mod power_map;
@@ -86,6 +94,27 @@ pub enum Command {
     /// One slow c_PTO ramp (0 → --c-max over --ramp-periods forcing periods) per case,
     /// its largest 24-period moving mean power (the paper's Fig. 14); --out writes CSV.
     PowerMap(Box<power_map::PowerMapArgs>),
+    /// The coexisting attractors of one harmonic case and their basin fractions.
+    ///
+    /// From --samples quasi-random initial states (ε0, dε/dt0) over --eps0-range ×
+    /// --eps-dot0-range, the steady state of `regime` (with the full model its periodic
+    /// orbit converged by shooting), grouped into attractors: same period and ε̇_m cycle up
+    /// to a cyclic shift at the 0.5 % rule, or chaotic ones whose ε̇_m ranges overlap. Each
+    /// with its basin fraction, ε̇_m cycle, mean power, Floquet multipliers and Lyapunov
+    /// exponent.
+    Attractors(Box<attractors::AttractorsArgs>),
+    /// The basins of attraction over a grid of initial states (PNG, CSV).
+    ///
+    /// The census of `attractors` from the centres of an --nx × --ny grid over
+    /// --eps0-range × --eps-dot0-range: each cell labelled by the attractor it reaches.
+    Basins(Box<basins::BasinsArgs>),
+    /// Periodic orbits followed in c_PTO, the period or the pitch amplitude.
+    ///
+    /// The orbit a simulation at --from reaches (from rest, --from-state or the largest
+    /// periodic basin), converged by shooting, continued to --to by pseudo-arclength
+    /// steps: Floquet multipliers at every point; folds, period doublings, branch points
+    /// and Neimark–Sacker points located; the period-doubled branches followed.
+    Continuation(Box<continuation::ContinuationArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),
     /// Writes a study's cases as JSON lines, one independent case per line.
@@ -153,6 +182,9 @@ pub fn main() -> ExitCode {
         Command::SweepPto(a) => sweep_pto::main(&a),
         Command::ChirpMap(a) => chirp_map::main(&a),
         Command::PowerMap(a) => power_map::main(&a),
+        Command::Attractors(a) => attractors::main(&a),
+        Command::Basins(a) => basins::main(&a),
+        Command::Continuation(a) => continuation::main(&a),
         Command::Figures(a) => figures::main(&a),
         Command::Cases(a) => cases::cases_main(&a),
         Command::RunCases(a) => cases::run_cases_main(&a),
