@@ -24,7 +24,7 @@ fn close(a: f64, b: f64) -> bool {
 
 #[test]
 fn reads_and_dimensionalises_the_fixture() {
-    let d = wamit::read(&WamitFiles::from_stem(&fixture()), NORM).unwrap();
+    let d = wamit::read(&WamitFiles::from_stem(&fixture()), NORM, &[4, 5]).unwrap();
     let r = &d.radiation;
     // Periods 2, 4, 8 s: frequencies increasing.
     assert_eq!(r.omega.len(), 3);
@@ -53,8 +53,13 @@ fn reads_and_dimensionalises_the_fixture() {
 }
 
 /// Writes the fixture to a temporary directory with `file` (an extension) replaced by
-/// `text`, and reads it.
+/// `text`, and reads it for roll and pitch.
 fn read_with(ext: &str, edit: impl Fn(&str) -> String) -> HydroError {
+    read_with_dofs(ext, edit, &[4, 5])
+}
+
+/// [`read_with`] for the DoFs `dofs`.
+fn read_with_dofs(ext: &str, edit: impl Fn(&str) -> String, dofs: &[usize]) -> HydroError {
     let dir = tempfile::tempdir().unwrap();
     for e in ["1", "3", "hst"] {
         let text = std::fs::read_to_string(fixture().with_extension(e)).unwrap();
@@ -62,7 +67,7 @@ fn read_with(ext: &str, edit: impl Fn(&str) -> String) -> HydroError {
         std::fs::write(dir.path().join(format!("tiny.{e}")), text).unwrap();
     }
     let stem = dir.path().join("tiny");
-    let err = wamit::read(&WamitFiles::from_stem(&stem), NORM).unwrap_err();
+    let err = wamit::read(&WamitFiles::from_stem(&stem), NORM, dofs).unwrap_err();
     let shown = err.to_string();
     let file = format!("tiny.{ext}");
     assert!(
@@ -94,7 +99,12 @@ fn assert_error(err: &HydroError, kind: HydroErrorKind, line: Option<usize>, wor
 fn a_missing_file_is_named() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(fixture().with_extension("1"), dir.path().join("tiny.1")).unwrap();
-    let err = wamit::read(&WamitFiles::from_stem(&dir.path().join("tiny")), NORM).unwrap_err();
+    let err = wamit::read(
+        &WamitFiles::from_stem(&dir.path().join("tiny")),
+        NORM,
+        &[4, 5],
+    )
+    .unwrap_err();
     assert_error(
         &err,
         HydroErrorKind::Io,
@@ -152,7 +162,11 @@ fn negative_diagonal_damping_is_located() {
             };
             std::fs::write(dir.path().join(format!("tiny.{e}")), text).unwrap();
         }
-        wamit::read(&WamitFiles::from_stem(&dir.path().join("tiny")), NORM)
+        wamit::read(
+            &WamitFiles::from_stem(&dir.path().join("tiny")),
+            NORM,
+            &[4, 5],
+        )
     };
     assert!(d.unwrap().radiation.damping[1][0][4] < 0.0);
 }
@@ -271,11 +285,54 @@ fn empty_files_and_bad_constants_are_refused() {
     let err = read_with("hst", |_| String::new());
     assert_error(&err, HydroErrorKind::Missing, None, &["found none"]);
     let bad = Normalisation { ulen: 0.0, ..NORM };
-    let err = wamit::read(&WamitFiles::from_stem(&fixture()), bad).unwrap_err();
+    let err = wamit::read(&WamitFiles::from_stem(&fixture()), bad, &[4, 5]).unwrap_err();
     assert_error(
         &err,
         HydroErrorKind::Normalisation,
         None,
         &["ULEN", "found 0"],
     );
+}
+
+#[test]
+fn a_missing_dof_is_named() {
+    // Asking for heave: the fixture's .1 has no (3, 3).
+    let err = wamit::read(&WamitFiles::from_stem(&fixture()), NORM, &[3]).unwrap_err();
+    assert_error(
+        &err,
+        HydroErrorKind::Missing,
+        Some(6),
+        &["tiny.1:6:", "(3, 3) (heave)", "PER = 2 s"],
+    );
+    // Yaw has neither radiation nor excitation rows.
+    let err = wamit::read(&WamitFiles::from_stem(&fixture()), NORM, &[6]).unwrap_err();
+    assert_error(&err, HydroErrorKind::Missing, Some(6), &["(6, 6) (yaw)"]);
+    // Roll present in .1 and .3 but not in .hst.
+    let err = read_with_dofs("hst", |t| replace_line(t, 2, ""), &[4]);
+    assert_error(
+        &err,
+        HydroErrorKind::Missing,
+        None,
+        &["tiny.hst", "(4, 4) (roll)"],
+    );
+    // Pitch missing from the .3 file at one heading.
+    let err = read_with_dofs("3", |t| replace_line(t, 4, ""), &[5]);
+    assert_error(
+        &err,
+        HydroErrorKind::Missing,
+        None,
+        &["tiny.3", "DoF 5 (pitch)"],
+    );
+    // No infinite-frequency rows.
+    let err = read_with_dofs(
+        "1",
+        |t| {
+            t.lines()
+                .filter(|l| !l.trim_start().starts_with("0.0"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        },
+        &[4],
+    );
+    assert_error(&err, HydroErrorKind::Missing, None, &["PER = 0", "A∞(4,4)"]);
 }

@@ -249,6 +249,10 @@ pub enum SpecErrorKind {
     #[error("expected a non-empty {what} name, found \"{found}\"")]
     EmptyName { what: &'static str, found: String },
 
+    /// An empty file path (`platform.hull.hydro.wamit`).
+    #[error("expected the stem of the WAMIT files (.1, .3, .hst), found \"{found}\"")]
+    EmptyPath { found: String },
+
     /// No `[[body]]` at all.
     #[error("expected at least one [[body]], found none")]
     NoBodies,

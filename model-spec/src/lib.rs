@@ -23,7 +23,9 @@ mod validate;
 
 pub use error::{QUOTE_CHARS, SpecError, SpecErrorKind};
 pub use location::Position;
-pub use spec::{Body, EulerSequence, Hull, Joint, ModelSection, Platform, Rotation, Spec, Spin};
+pub use spec::{
+    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, Rotation, Spec, Spin,
+};
 pub use tree::{Coordinate, CoordinateKind, Frame, NotSingleGimbal, PLATFORM_FRAME};
 
 /// Where the default spec lives, relative to the workspace root.

@@ -13,7 +13,9 @@ use toml::de::{DeTable, DeValue};
 
 use crate::error::{SpecError, SpecErrorKind, excerpt};
 use crate::location::{LineIndex, Spans};
-use crate::spec::{Body, EulerSequence, Hull, Joint, ModelSection, Platform, Rotation, Spec, Spin};
+use crate::spec::{
+    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, Rotation, Spec, Spin,
+};
 use crate::tree::PLATFORM_FRAME;
 
 /// `gimbal` and `pto` are the legacy one-joint form (see [`Reader::joints`]).
@@ -29,6 +31,15 @@ const HULL: &[&str] = &[
     "stiffness",
     "damping",
     "added_inertia",
+    "hydro",
+];
+const HYDRO: &[&str] = &[
+    "wamit",
+    "ulen",
+    "rho",
+    "g",
+    "hst_weight_mass",
+    "hst_weight_cog_z",
 ];
 const JOINT: &[&str] = &[
     "name", "parent", "axis", "offset", "friction", "damping", "locked",
@@ -181,9 +192,26 @@ impl<'s> Reader<'s> {
                 stiffness: self.required(h, &span, P, "stiffness", A_VEC3, Reader::vec3),
                 damping: self.required(h, &span, P, "damping", A_VEC3, Reader::vec3),
                 added_inertia: self.required(h, &span, P, "added_inertia", A_VEC3, Reader::vec3),
+                hydro: h.get("hydro").and_then(|v| self.hydro(v)),
             })
         });
         Platform { euler, free, hull }
+    }
+
+    /// `[platform.hull.hydro]`: the BEM files and their normalisation.
+    fn hydro(&mut self, value: &Value<'s>) -> Option<HullHydro> {
+        const P: &str = "platform.hull.hydro";
+        let t = self.table(value, P, HYDRO)?;
+        let span = value.span();
+        let n = |r: &mut Self, key| r.required(t, &span, P, key, A_NUMBER, Reader::number);
+        Some(HullHydro {
+            wamit: self.required(t, &span, P, "wamit", A_STRING, Reader::string),
+            ulen: n(self, "ulen"),
+            rho: n(self, "rho"),
+            g: n(self, "g"),
+            hst_weight_mass: n(self, "hst_weight_mass"),
+            hst_weight_cog_z: n(self, "hst_weight_cog_z"),
+        })
     }
 
     /// `platform.free`: rotation names in any order, each at most once; kept sorted.

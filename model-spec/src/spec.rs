@@ -106,6 +106,33 @@ pub struct Hull {
     pub damping: [f64; 3],
     /// Added inertia per rotation, kg m².
     pub added_inertia: [f64; 3],
+    /// `[platform.hull.hydro]`: BEM data of the hull (WAMIT files). With it, `stiffness`
+    /// must be the files' buoyancy restoring and `added_inertia` their A∞ (the loader in
+    /// `gyro-engine` checks both), `damping` is viscous damping added to the radiation
+    /// damping, and the wave moments and radiation memory come from the files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hydro: Option<HullHydro>,
+}
+
+/// `[platform.hull.hydro]`: where a hull's BEM data is and how it is normalised.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullHydro {
+    /// The common stem of the `.1`, `.3` and `.hst` files, relative to the spec file's
+    /// directory (or absolute).
+    pub wamit: String,
+    /// WAMIT's length scale ULEN, m.
+    pub ulen: f64,
+    /// The water density ρ the files are normalised with, kg/m³.
+    pub rho: f64,
+    /// The gravity g the files are normalised with, m/s².
+    pub g: f64,
+    /// The mass whose weight the BEM code put into the `.hst`'s roll and pitch
+    /// restoring (WAMIT and Capytaine add −m g z_G), kg.
+    pub hst_weight_mass: f64,
+    /// Its centre of gravity's height above the reference point O', m (0: the `.hst`
+    /// holds the buoyancy restoring alone).
+    pub hst_weight_cog_z: f64,
 }
 
 /// One `[[joint]]`: a revolute joint and the frame that turns on it.

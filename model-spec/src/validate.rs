@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use crate::error::{QUOTE_CHARS, SpecError, SpecErrorKind, excerpt};
 use crate::location::Spans;
 use crate::read::Pending;
-use crate::spec::{Body, Hull, Joint, Spec};
+use crate::spec::{Body, Hull, HullHydro, Joint, Spec};
 use crate::tree::{Frame, PLATFORM_FRAME};
 
 /// How far from 1 an axis length, or from exact axisymmetry an inertia, may be: loose
@@ -75,6 +75,9 @@ const STIFFNESS: Bound = Bound::new("a stiffness", 1e12, "N m/rad");
 
 /// `platform.hull.added_inertia`, kg m²: as [`INERTIA`].
 const ADDED_INERTIA: Bound = Bound::new("an added inertia", 1e12, "kg m²");
+
+/// `platform.hull.hydro.rho`, kg/m³: a hundred times water's; BEM data is for water.
+const DENSITY: Bound = Bound::new("a density", 1e5, "kg/m³");
 
 /// `model.gravity`, m/s² (it must also be > 0): ten times Earth's 9.81, four times
 /// Jupiter's cloud-top gravity; room for scaled or centrifuge experiments, no more.
@@ -268,6 +271,34 @@ impl Validator<'_> {
             for (k, &x) in v.iter().enumerate() {
                 self.non_negative(&format!("{P}.{field}[{k}]"), x, bound);
             }
+        }
+        if let Some(h) = &hull.hydro {
+            self.hydro(h);
+        }
+    }
+
+    /// `[platform.hull.hydro]`: a file stem and positive normalisation constants (the
+    /// files themselves are read by the engine, which reports their errors).
+    fn hydro(&mut self, h: &HullHydro) {
+        const P: &str = "platform.hull.hydro";
+        if h.wamit.trim().is_empty() {
+            let found = excerpt(&h.wamit);
+            self.error(&format!("{P}.wamit"), SpecErrorKind::EmptyPath { found });
+        }
+        for (field, x, bound) in [
+            ("ulen", h.ulen, &LENGTH),
+            ("rho", h.rho, &DENSITY),
+            ("g", h.g, &GRAVITY),
+        ] {
+            let path = format!("{P}.{field}");
+            if self.positive(&path, x) {
+                self.bounded(&path, x, bound);
+            }
+        }
+        self.non_negative(&format!("{P}.hst_weight_mass"), h.hst_weight_mass, &MASS);
+        let path = format!("{P}.hst_weight_cog_z");
+        if self.finite(&path, h.hst_weight_cog_z) {
+            self.bounded(&path, h.hst_weight_cog_z, &LENGTH);
         }
     }
 

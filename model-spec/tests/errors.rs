@@ -312,6 +312,14 @@ fn cases() -> Vec<Case> {
             K::Negative { .. }, "platform.hull.added_inertia[0]", 15:18),
         case!("hull-missing-field", Tree(&[("cog = [0.0, 0.0, -0.5]\n", "")]),
             K::MissingField { field: "cog", .. }, "platform.hull.cog", 9:1),
+        case!("hydro-empty-stem", Tree(&[("added_inertia = [0.0, 2.0e6, 0.0]", "added_inertia = [0.0, 2.0e6, 0.0]\n[platform.hull.hydro]\nwamit = \"box\"\nulen = 1.0\nrho = 1025.0\ng = 9.81\nhst_weight_mass = 0.0\nhst_weight_cog_z = 0.0"), ("wamit = \"box\"", "wamit = \" \"")]),
+            K::EmptyPath { .. }, "platform.hull.hydro.wamit", 17:9),
+        case!("hydro-zero-rho", Tree(&[("added_inertia = [0.0, 2.0e6, 0.0]", "added_inertia = [0.0, 2.0e6, 0.0]\n[platform.hull.hydro]\nwamit = \"box\"\nulen = 1.0\nrho = 1025.0\ng = 9.81\nhst_weight_mass = 0.0\nhst_weight_cog_z = 0.0"), ("rho = 1025.0", "rho = 0.0")]),
+            K::NotPositive { .. }, "platform.hull.hydro.rho", 19:7),
+        case!("hydro-missing-g", Tree(&[("added_inertia = [0.0, 2.0e6, 0.0]", "added_inertia = [0.0, 2.0e6, 0.0]\n[platform.hull.hydro]\nwamit = \"box\"\nulen = 1.0\nrho = 1025.0\ng = 9.81\nhst_weight_mass = 0.0\nhst_weight_cog_z = 0.0"), ("g = 9.81\n", "")]),
+            K::MissingField { field: "g", .. }, "platform.hull.hydro.g", 16:1),
+        case!("hydro-misspelt-field", Tree(&[("added_inertia = [0.0, 2.0e6, 0.0]", "added_inertia = [0.0, 2.0e6, 0.0]\n[platform.hull.hydro]\nwamit = \"box\"\nulen = 1.0\nrho = 1025.0\ng = 9.81\nhst_weight_mass = 0.0\nhst_weight_cog_z = 0.0"), ("ulen =", "ulne =")]),
+            K::UnknownField { suggestion: Some("ulen"), .. }, "platform.hull.hydro.ulne", 18:1),
         case!("hull-misspelt-field", Tree(&[("stiffness =", "stifness =")]),
             K::UnknownField { suggestion: Some("stiffness"), .. }, "platform.hull.stifness", 13:1),
         // Joints.
@@ -650,6 +658,7 @@ fn tree_rules_apply_to_a_spec_built_in_code() {
         stiffness: [0.0; 3],
         damping: [0.0; 3],
         added_inertia: [0.0; 3],
+        hydro: None,
     };
     // (the spec, the path of its error, its kind)
     type Case = (Spec, &'static str, fn(&K) -> bool);

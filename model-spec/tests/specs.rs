@@ -246,6 +246,7 @@ fn specs_round_trip_through_to_toml_string() {
         stiffness: [1e7, 0.0, 0.0],
         damping: [1e5, 0.0, 3.0],
         added_inertia: [2e5, 0.0, 1.0 / 3.0],
+        hydro: None,
     });
     tree.validate().unwrap();
     specs.push(tree);

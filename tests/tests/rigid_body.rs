@@ -151,6 +151,7 @@ fn random_tree(rng: &mut Rng) -> Spec {
             stiffness: [0, 1, 2].map(|_| rng.uniform(0.0, 1e6)),
             damping: [0, 1, 2].map(|_| rng.uniform(0.0, 1e4)),
             added_inertia: [0, 1, 2].map(|_| rng.uniform(0.0, 1e4)),
+            hydro: None,
         });
         // A body on a free platform moves with it.
         if rng.next_u64().is_multiple_of(2) {

@@ -119,6 +119,7 @@ pub fn random_tree(rng: &mut Rng) -> Spec {
             stiffness: [0, 1, 2].map(|_| rng.uniform(0.0, 1e6)),
             damping: [0, 1, 2].map(|_| rng.uniform(0.0, 1e4)),
             added_inertia: [0, 1, 2].map(|_| rng.uniform(0.0, 1e4)),
+            hydro: None,
         });
     }
     spec.validate().unwrap_or_else(|e| panic!("{e}: {spec:?}"));

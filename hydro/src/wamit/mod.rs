@@ -248,18 +248,45 @@ pub struct WamitData {
     pub hydrostatics: hydrostatics::Hydrostatics,
 }
 
-/// Reads the `.1`, `.3` and `.hst` of `files`, undoing `norm`; the excitation's periods
-/// must be the radiation's finite ones.
+/// Reads the `.1`, `.3` and `.hst` of `files`, undoing `norm`, and checks what the DoFs
+/// `dofs` (1–6) need: the excitation's periods must be the radiation's finite ones; each
+/// DoF's diagonal radiation entries at every period and at infinite frequency, with
+/// damping ≥ 0; its excitation at every period and heading; its hydrostatic diagonal.
 ///
 /// # Errors
-/// Any file's errors ([`HydroError`], located); a missing file, named.
-pub fn read(files: &WamitFiles, norm: Normalisation) -> Result<WamitData, HydroError> {
+/// Any file's errors ([`HydroError`], located); a missing file, named; a DoF missing
+/// from a file, naming the file and the DoF.
+pub fn read(
+    files: &WamitFiles,
+    norm: Normalisation,
+    dofs: &[usize],
+) -> Result<WamitData, HydroError> {
     files.check_exist()?;
     norm.check(&files.radiation)?;
     let radiation = radiation::read(&files.radiation, norm)?;
     let excitation = excitation::read(&files.excitation, norm)?;
     excitation.check_periods(&files.excitation, &radiation)?;
     let hydrostatics = hydrostatics::read(&files.hydrostatics, norm)?;
+    for &dof in dofs {
+        radiation.check_dof(&files.radiation, dof)?;
+        let name = DOF_NAMES[dof - 1];
+        if !excitation.given[dof - 1] {
+            return Err(HydroError::file(
+                &files.excitation,
+                HydroErrorKind::Missing,
+                format!(
+                    "expected DoF {dof} ({name}) at every period and heading, found it missing at some or all"
+                ),
+            ));
+        }
+        if !hydrostatics.given[dof - 1][dof - 1] {
+            return Err(HydroError::file(
+                &files.hydrostatics,
+                HydroErrorKind::Missing,
+                format!("expected ({dof}, {dof}) ({name}), found no such row"),
+            ));
+        }
+    }
     Ok(WamitData {
         radiation,
         excitation,

@@ -32,6 +32,8 @@ pub struct Radiation {
     pub lines: Vec<usize>,
     /// For each finite frequency, which entries that block gave.
     pub block_given: Vec<Given6>,
+    /// For each finite frequency, the line of each diagonal entry B_ii (0 if not given).
+    pub diagonal_lines: Vec<[usize; 6]>,
 }
 
 impl Radiation {
@@ -39,9 +41,7 @@ impl Radiation {
     /// the infinite-frequency rows: what a free rotation needs.
     pub fn has_dof(&self, dof: usize) -> bool {
         let d = dof - 1;
-        self.block_given.iter().all(|g| g[d][d])
-            && self.added_mass_inf.is_some()
-            && !self.omega.is_empty()
+        self.block_given.iter().all(|g| g[d][d]) && self.added_mass_inf.is_some()
     }
 }
 
@@ -72,8 +72,7 @@ impl Block {
 ///
 /// # Errors
 /// Unreadable file; a malformed row; periods that do not strictly increase or a block
-/// split in two; an entry given twice in a block; negative damping on the diagonal
-/// (beyond a numerical zero: 1e-6 of that DoF's largest |B_ii|); no finite period.
+/// split in two; an entry given twice in a block; no finite period.
 pub fn read(path: &Path, norm: Normalisation) -> Result<Radiation, HydroError> {
     let text = read_text(path)?;
     let reader = RowReader {
@@ -184,7 +183,6 @@ fn finish(
             "expected rows at one or more finite periods (PER > 0), found none",
         ));
     }
-    check_damping(path, &finite)?;
     let mut given = [[false; 6]; 6];
     for b in &finite {
         for (g, bg) in given.iter_mut().flatten().zip(b.given.iter().flatten()) {
@@ -202,31 +200,64 @@ fn finish(
         given,
         lines: blocks.iter().map(|b| b.line).collect(),
         block_given: blocks.iter().map(|b| b.given).collect(),
+        diagonal_lines: blocks.iter().map(|b| b.b_lines).collect(),
     })
 }
 
-/// Radiation damping on the diagonal is the power a DoF radiates: it cannot be negative.
-/// BEM codes leave numerical noise near zero at the ends of the range, so values within
-/// 1e-6 of that DoF's largest |B_ii| pass.
-fn check_damping(path: &Path, finite: &[Block]) -> Result<(), HydroError> {
-    for d in 0..6 {
-        let largest = finite.iter().map(|b| b.b[d][d].abs()).fold(0.0, f64::max);
-        for b in finite {
-            let v = b.b[d][d];
+impl Radiation {
+    /// What a free rotation about DoF `dof` (1–6) needs of the file: its diagonal entry
+    /// at every finite frequency and at infinite frequency, and radiation damping ≥ 0 on
+    /// the diagonal (the power a DoF radiates). BEM codes leave numerical noise near
+    /// zero at the ends of the range, so values within 1e-6 of that DoF's largest |B_ii|
+    /// pass. Only the DoFs a hull uses are checked: a defect in heave data does not stop
+    /// a hull that rolls and pitches.
+    ///
+    /// # Errors
+    /// The DoF missing (naming the first period without it, or the infinite-frequency
+    /// rows); negative diagonal damping, at its line.
+    pub fn check_dof(&self, path: &Path, dof: usize) -> Result<(), HydroError> {
+        let d = dof - 1;
+        let name = super::DOF_NAMES[d];
+        if let Some(k) = self.block_given.iter().position(|g| !g[d][d]) {
+            return Err(HydroError::at(
+                path,
+                self.lines[k],
+                HydroErrorKind::Missing,
+                format!(
+                    "expected ({dof}, {dof}) ({name}) at every period, found none at PER = {} s (the block starting here)",
+                    num(TAU / self.omega[k])
+                ),
+            ));
+        }
+        if self.added_mass_inf.is_none() {
+            return Err(HydroError::file(
+                path,
+                HydroErrorKind::Missing,
+                format!(
+                    "expected the infinite-frequency rows (PER = 0) with A∞({dof},{dof}) ({name}), found none"
+                ),
+            ));
+        }
+        let largest = self
+            .damping
+            .iter()
+            .map(|b| b[d][d].abs())
+            .fold(0.0, f64::max);
+        for (k, b) in self.damping.iter().enumerate() {
+            let v = b[d][d];
             if v < -1e-6 * largest {
                 return Err(HydroError::at(
                     path,
-                    b.b_lines[d],
+                    self.diagonal_lines[k][d],
                     HydroErrorKind::NegativeDamping,
                     format!(
-                        "B({0},{0}) at PER = {1} s: expected radiation damping ≥ 0 on the diagonal (the power a DoF radiates), found {2}",
-                        d + 1,
-                        num(b.period),
+                        "B({dof},{dof}) ({name}) at PER = {} s: expected radiation damping ≥ 0 on the diagonal (the power a DoF radiates), found {}",
+                        num(TAU / self.omega[k]),
                         num(v)
                     ),
                 ));
             }
         }
+        Ok(())
     }
-    Ok(())
 }
