@@ -31,6 +31,7 @@ pub mod excitation;
 #[rustfmt::skip]
 pub mod generated;
 pub mod handwritten;
+pub mod hull;
 pub mod integrate;
 pub mod model;
 pub mod output;
