@@ -754,6 +754,35 @@ pub struct ExcitationSummary {
     /// `frequency` or `period` (chirp only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<String>,
+    /// The sea, for a hull with BEM data (`kind` is then `regular` or `jonswap` and the
+    /// amplitudes are 0: the platform's rotations are the hull's own).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub waves: Option<WavesSummary>,
+}
+
+/// The sea of a hull run (docs/cli.md §3.6).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WavesSummary {
+    /// `regular` or `jonswap`.
+    pub kind: &'static str,
+    /// Wave height H (regular) or significant height H_s (JONSWAP), m.
+    pub height_m: f64,
+    /// Period T or peak period T_p, s.
+    pub period_s: f64,
+    /// Heading β (mean heading for JONSWAP), degrees.
+    pub heading_deg: f64,
+    /// γ (JONSWAP).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    /// The cos-2s exponent s (JONSWAP; absent: long-crested).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spreading: Option<f64>,
+    /// The seed (JONSWAP).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The number of components (JONSWAP).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub components: Option<usize>,
 }
 
 /// The JSON summary `gyro-sim simulate --json` prints (one object on stdout).

@@ -454,6 +454,7 @@ impl ExcitationArgs {
                 let period = self.harmonic.period()?;
                 let h = Harmonic::from_degrees(amp, period).map_err(internal)?;
                 let summary = ExcitationSummary {
+                    waves: None,
                     kind: "harmonic",
                     amplitude_deg: amp,
                     period_s: Some(period),
@@ -469,6 +470,7 @@ impl ExcitationArgs {
                 let c = Chirp::new(amp.map(f64::to_radians), range, duration, direction, sweep)
                     .map_err(internal)?;
                 let summary = ExcitationSummary {
+                    waves: None,
                     kind: "chirp",
                     amplitude_deg: amp,
                     period_s: None,
@@ -652,4 +654,211 @@ mod tests {
         assert!(pair("3:x").is_err());
         assert_eq!(pair("-1:2").unwrap().a, -1.0);
     }
+}
+
+/// The sea for a hull with BEM data (`[platform.hull.hydro]`; docs/cli.md §3.6), shared
+/// by `simulate` and `hydro`.
+#[derive(Debug, Args)]
+pub struct WaveArgs {
+    /// For a hull with BEM data: the sea, `regular` (height --wave-height, period
+    /// --period, --heading) or `jonswap` (--hs, --tp, --gamma, --heading, --spreading,
+    /// --seed, --components).
+    #[arg(long, value_name = "KIND", value_parser = ["regular", "jonswap"])]
+    pub waves: Option<String>,
+
+    /// Regular waves: the height H, crest to trough, m [default: 1].
+    #[arg(long, value_name = "H", value_parser = num, allow_hyphen_values = true)]
+    pub wave_height: Option<Num>,
+
+    /// The waves' heading β, degrees: the direction they travel in, from the hull's x
+    /// axis towards y (0: from astern, 180: head seas) [default: 0].
+    #[arg(long, value_name = "DEG", value_parser = num, allow_hyphen_values = true)]
+    pub heading: Option<Num>,
+
+    /// JONSWAP: the significant height H_s, m [default: 2].
+    #[arg(long, value_name = "H", value_parser = num, allow_hyphen_values = true)]
+    pub hs: Option<Num>,
+
+    /// JONSWAP: the peak period T_p, s [default: 8].
+    #[arg(long, value_name = "T", value_parser = num, allow_hyphen_values = true)]
+    pub tp: Option<Num>,
+
+    /// JONSWAP: the peak enhancement γ ≥ 1 [default: 3.3].
+    #[arg(long, value_name = "G", value_parser = num, allow_hyphen_values = true)]
+    pub gamma: Option<Num>,
+
+    /// JONSWAP: the cos-2s spreading exponent s > 0 [default: none, long-crested].
+    #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
+    pub spreading: Option<Num>,
+
+    /// JONSWAP: the seed of the phases, bin jitter and directions [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+
+    /// JONSWAP: the number of components K [default: 200].
+    #[arg(long, value_name = "K")]
+    pub components: Option<usize>,
+}
+
+/// A validated sea, with its summary.
+pub struct SeaChoice {
+    /// The components.
+    pub sea: gyro_engine::hull::waves::Sea,
+    /// For the JSON summary.
+    pub summary: gyro_engine::output::WavesSummary,
+}
+
+impl WaveArgs {
+    /// The first wave flag given, if any (they need a hull with BEM data).
+    pub fn given(&self) -> Option<&'static str> {
+        [
+            ("--waves", self.waves.is_some()),
+            ("--wave-height", self.wave_height.is_some()),
+            ("--heading", self.heading.is_some()),
+            ("--hs", self.hs.is_some()),
+            ("--tp", self.tp.is_some()),
+            ("--gamma", self.gamma.is_some()),
+            ("--spreading", self.spreading.is_some()),
+            ("--seed", self.seed.is_some()),
+            ("--components", self.components.is_some()),
+        ]
+        .into_iter()
+        .find_map(|(flag, given)| given.then_some(flag))
+    }
+
+    /// The sea: `period` is --period's (regular waves); `band` the BEM data's frequencies.
+    pub fn build(&self, period: f64, band: (f64, f64)) -> Result<SeaChoice, CliError> {
+        use gyro_engine::hull::waves::{JonswapSea, Sea};
+        use gyro_engine::output::WavesSummary;
+        let heading = match &self.heading {
+            Some(h) => finite("--heading", h, "a finite heading in degrees")?,
+            None => 0.0,
+        };
+        let kind = self.waves.as_deref().unwrap_or("regular");
+        let refuse = |flags: &[(&'static str, bool)], kind: &str| -> Result<(), CliError> {
+            match flags.iter().find(|(_, g)| *g) {
+                Some((flag, _)) => Err(CliError::Usage(format!(
+                    "{flag}: expected with --waves jonswap only, found --waves {kind}"
+                ))),
+                None => Ok(()),
+            }
+        };
+        if kind == "regular" {
+            refuse(
+                &[
+                    ("--hs", self.hs.is_some()),
+                    ("--tp", self.tp.is_some()),
+                    ("--gamma", self.gamma.is_some()),
+                    ("--spreading", self.spreading.is_some()),
+                    ("--seed", self.seed.is_some()),
+                    ("--components", self.components.is_some()),
+                ],
+                kind,
+            )?;
+            let h = match &self.wave_height {
+                Some(h) => finite("--wave-height", h, "a wave height ≥ 0 in m")?,
+                None => 1.0,
+            };
+            if h < 0.0 {
+                return Err(CliError::flag(
+                    "--wave-height",
+                    "a wave height ≥ 0 in m",
+                    &h.to_string(),
+                ));
+            }
+            in_band("--period", 2.0 * std::f64::consts::PI / period, band)?;
+            return Ok(SeaChoice {
+                sea: Sea::regular(h, period, heading),
+                summary: WavesSummary {
+                    kind: "regular",
+                    height_m: h,
+                    period_s: period,
+                    heading_deg: heading,
+                    gamma: None,
+                    spreading: None,
+                    seed: None,
+                    components: None,
+                },
+            });
+        }
+        if self.wave_height.is_some() {
+            return Err(CliError::Usage(
+                "--wave-height: expected with --waves regular only (JONSWAP takes --hs), found --waves jonswap".into(),
+            ));
+        }
+        let hs = match &self.hs {
+            Some(v) => positive("--hs", v, "a significant height > 0 in m")?,
+            None => 2.0,
+        };
+        let tp = match &self.tp {
+            Some(v) => positive("--tp", v, "a peak period > 0 in s")?,
+            None => 8.0,
+        };
+        in_band("--tp", 2.0 * std::f64::consts::PI / tp, band)?;
+        let gamma = match &self.gamma {
+            Some(v) => finite("--gamma", v, "a peak enhancement γ ≥ 1")?,
+            None => 3.3,
+        };
+        if !(1.0..=20.0).contains(&gamma) {
+            return Err(CliError::flag(
+                "--gamma",
+                "a peak enhancement 1 ≤ γ ≤ 20",
+                &gamma.to_string(),
+            ));
+        }
+        let spreading = match &self.spreading {
+            Some(v) => Some(positive("--spreading", v, "a cos-2s exponent s > 0")?),
+            None => None,
+        };
+        let components = self.components.unwrap_or(200);
+        if !(1..=10_000).contains(&components) {
+            return Err(CliError::flag(
+                "--components",
+                "1 to 10000 components",
+                &components.to_string(),
+            ));
+        }
+        let seed = self.seed.unwrap_or(1);
+        let p = JonswapSea {
+            hs,
+            tp,
+            gamma,
+            heading_deg: heading,
+            spreading,
+            seed,
+            components,
+        };
+        Ok(SeaChoice {
+            sea: Sea::jonswap(&p, band),
+            summary: WavesSummary {
+                kind: "jonswap",
+                height_m: hs,
+                period_s: tp,
+                heading_deg: heading,
+                gamma: Some(gamma),
+                spreading,
+                seed: Some(seed),
+                components: Some(components),
+            },
+        })
+    }
+}
+
+/// A frequency inside the BEM data's band, or exit 2 naming the flag.
+fn in_band(flag: &str, omega: f64, band: (f64, f64)) -> Result<(), CliError> {
+    if omega >= band.0 && omega <= band.1 {
+        return Ok(());
+    }
+    let tau = 2.0 * std::f64::consts::PI;
+    Err(CliError::flag(
+        flag,
+        &format!(
+            "a period within the BEM data's {:.3}–{:.3} s (frequencies {:.3}–{:.3} rad/s)",
+            tau / band.1,
+            tau / band.0,
+            band.0,
+            band.1
+        ),
+        &format!("{:.4} s", tau / omega),
+    ))
 }

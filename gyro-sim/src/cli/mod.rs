@@ -23,6 +23,7 @@ pub mod power_map;
 pub mod progress;
 pub mod regime;
 pub mod simulate;
+pub mod simulate_hull;
 pub mod simulate_tree;
 pub mod study;
 pub mod study_model;

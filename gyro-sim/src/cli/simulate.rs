@@ -23,7 +23,7 @@ use gyro_plot::plot::PlotLabels;
 use super::CliError;
 use super::args::{
     ExcitationArgs, IntegratorArgs, Num, PlatformMotionChoice, PtoArgs, PtoChoice, ReadSpec,
-    SpecArgs, TreeArgs, finite, num, positive,
+    SpecArgs, TreeArgs, WaveArgs, finite, num, positive,
 };
 use super::budget;
 use super::outputs::{Closed, RunOutputs};
@@ -64,6 +64,9 @@ pub struct SimulateArgs {
 
     #[command(flatten)]
     pub tree: TreeArgs,
+
+    #[command(flatten)]
+    pub waves: WaveArgs,
 
     #[command(flatten)]
     pub integrator: IntegratorArgs,
@@ -110,6 +113,10 @@ struct Plan {
 pub fn main(args: &SimulateArgs) -> Result<(), CliError> {
     let checked = check_flags(args)?;
     let read = args.spec.read()?;
+    if super::simulate_hull::is_hull(&read.spec) {
+        return super::simulate_hull::main(args, checked, read);
+    }
+    super::simulate_hull::refuse_wave_flags(&args.waves, &read)?;
     if !read.spec.is_single_gimbal() {
         return super::simulate_tree::main(args, checked, read);
     }

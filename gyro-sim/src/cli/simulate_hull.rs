@@ -1,0 +1,532 @@
+//! `gyro-sim simulate` on a hull with BEM data (`[platform.hull.hydro]`; docs/cli.md
+//! §3.6): the Cummins equation of the free rotations, the radiation states in the ODE
+//! state, the excitation of regular or JONSWAP waves in metres with a heading.
+//!
+//! The flags, outputs and order of work of a spec of several coordinates
+//! ([`simulate_tree`](super::simulate_tree)), with the sea from `--waves` instead of
+//! prescribed motion or `--wave-moment`, and CSV columns `eta` (the elevation at O', m)
+//! and `m_exc_ROT_nm` (each free rotation's excitation moment) after the tree's.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use gyro_engine::hull::HullHydro;
+use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
+use gyro_engine::hull::waves::WaveField;
+use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
+use gyro_engine::model::{Dynamics, TreeVisitor};
+use gyro_engine::output::{CoordinateSummary, ExcitationSummary, FinalState, PtoSummary, Summary};
+use gyro_engine::provenance::Provenance;
+use gyro_engine::pto::{self, PtoLaw};
+use gyro_engine::simulate::tree::TreeRunError;
+use gyro_engine::simulate::{Integrator, PowerMeter, Sample};
+use gyro_plot::plot::PlotLabels;
+use model_spec::{CoordinateKind, Rotation, Spec};
+
+use super::CliError;
+use super::args::{ReadSpec, WaveArgs};
+use super::outputs::{Closed, RunOutputs};
+use super::progress::RunProgress;
+use super::simulate::{
+    CheckedFlags, Delivery, SimulateArgs, deliver, integrator_text, run_failed, short,
+};
+use super::simulate_tree::{Coordinate, TreeSetup, require_full, visit_model};
+
+const P: usize = HULL_STATES;
+
+/// Whether a spec is a hull with BEM data.
+pub fn is_hull(spec: &Spec) -> bool {
+    spec.platform
+        .hull
+        .as_ref()
+        .is_some_and(|h| h.hydro.is_some())
+}
+
+/// The wave flags on a spec without BEM data: exit 2 naming the flag.
+pub fn refuse_wave_flags(waves: &WaveArgs, read: &ReadSpec) -> Result<(), CliError> {
+    match waves.given() {
+        Some(flag) => Err(CliError::Usage(format!(
+            "{flag}: expected a hull with BEM data ([platform.hull.hydro]), found {}, whose platform motion is {}",
+            read.origin,
+            if read.spec.platform.free.is_empty() {
+                "prescribed (--roll-deg, --pitch-deg, --yaw-deg)"
+            } else {
+                "driven by --wave-moment"
+            }
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Loads a hull's BEM data for the spec read from `origin` (exit 2 on a data error).
+pub fn load_hydro(read: &ReadSpec) -> Result<HullHydro, CliError> {
+    HullHydro::load(&read.spec, Path::new(&read.origin)).map_err(|e| CliError::Usage(e.to_string()))
+}
+
+/// Prescribed amplitudes on a hull with BEM data: on a free rotation exit 2 naming the
+/// rotation, on a held one naming the flag (its rotations that are not free stay 0).
+fn refuse_prescribed(a: &SimulateArgs, read: &ReadSpec) -> Result<(), CliError> {
+    let h = &a.excitation.harmonic;
+    for (r, flag, amp) in [
+        (Rotation::Roll, "--roll-deg", &h.roll_deg),
+        (Rotation::Pitch, "--pitch-deg", &h.pitch_deg),
+        (Rotation::Yaw, "--yaw-deg", &h.yaw_deg),
+    ] {
+        let id = flag.trim_start_matches("--").replace('-', "_");
+        if !super::explicit(&id) || amp.value == 0.0 {
+            continue;
+        }
+        let why = if read.spec.platform.free.contains(&r) {
+            format!(
+                "{} is free in this spec (the hull's own coordinate, driven by --waves)",
+                r.name()
+            )
+        } else {
+            format!(
+                "{} is held at 0 on {}, a hull with BEM data",
+                r.name(),
+                read.origin
+            )
+        };
+        return Err(CliError::Usage(format!(
+            "{flag}: expected 0 or nothing: {why}, found {}",
+            amp.value
+        )));
+    }
+    Ok(())
+}
+
+/// Everything checked, ready to run.
+struct HullPlan {
+    spec_origin: String,
+    source: gyro_engine::provenance::SpecSource,
+    model: gyro_engine::equations::ModelKind,
+    hydro: HullHydro,
+    waves: WaveField,
+    sea_summary: gyro_engine::output::WavesSummary,
+    coordinates: Vec<Coordinate>,
+    chosen: usize,
+    y0: Vec<f64>,
+    pto: Vec<PtoLaw>,
+    locked: Vec<f64>,
+    integrator: Integrator,
+    duration: f64,
+    dt_out: f64,
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+    json: bool,
+    quiet: bool,
+}
+
+/// Runs `simulate` on a hull with BEM data.
+pub fn main(a: &SimulateArgs, c: CheckedFlags, read: ReadSpec) -> Result<(), CliError> {
+    let plan = plan(a, c, &read)?;
+    let report = visit_model(a.spec.model, &read, Visit { plan: &plan })??;
+    if report.stdout_closed {
+        return Ok(());
+    }
+    let summary = summary(&plan, &report);
+    let delivery = Delivery {
+        out: plan.out.as_deref(),
+        plot: plan.plot.as_deref(),
+        json: plan.json,
+        quiet: plan.quiet,
+        rows: report.rows,
+        csv_renamed: report.csv_renamed,
+    };
+    deliver(&delivery, &summary, || human(&plan, &summary))
+}
+
+fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, CliError> {
+    let spec = &read.spec;
+    require_full(a.spec.model, read)?;
+    refuse_prescribed(a, read)?;
+    if a.excitation.chirp.is_some() {
+        return Err(CliError::Usage(format!(
+            "--chirp: expected --waves regular or jonswap for {}, a hull with BEM data, found a chirp of prescribed motion",
+            read.origin
+        )));
+    }
+    if let Some(flag) = a.tree.wave_moment.first().map(|_| "--wave-moment") {
+        return Err(CliError::Usage(format!(
+            "{flag}: expected --waves for {}, a hull with BEM data (the wave moments come from its files), found --wave-moment",
+            read.origin
+        )));
+    }
+    let hydro = load_hydro(read)?;
+    let band = {
+        let w = &hydro.rotations[0].omega;
+        (w[0], w[w.len() - 1])
+    };
+    let sea = a.waves.build(a.excitation.harmonic.period()?, band)?;
+    let waves =
+        WaveField::new(&sea.sea, &hydro).map_err(|e| CliError::Usage(format!("--heading: {e}")))?;
+    let setup = TreeSetup::new(spec, &a.tree, [c.eps0, c.eps_dot0], false)?;
+    let pto = spec
+        .coordinates()
+        .iter()
+        .filter_map(|k| match k.kind {
+            CoordinateKind::Joint(j) => Some(c.pto.law(&spec.joint[j], c.duration)),
+            CoordinateKind::Rotation(_) => None,
+        })
+        .collect();
+    let y0 = setup.q0.iter().chain(&setup.q_dot0).copied().collect();
+    Ok(HullPlan {
+        spec_origin: read.origin.clone(),
+        source: read.source.clone(),
+        model: a.spec.model,
+        hydro,
+        waves,
+        sea_summary: sea.summary,
+        coordinates: setup.coordinates,
+        chosen: setup.chosen,
+        y0,
+        pto,
+        locked: setup.locked,
+        integrator: c.integrator,
+        duration: c.duration,
+        dt_out: c.dt_out,
+        out: a.out.clone(),
+        plot: a.plot.clone(),
+        json: a.json,
+        quiet: a.quiet,
+    })
+}
+
+/// What a run produced.
+struct HullReport {
+    end: Outcome<P>,
+    meters: Vec<PowerMeter>,
+    max_total_w: f64,
+    flavour: &'static str,
+    rows: u64,
+    csv_renamed: bool,
+    stdout_closed: bool,
+    wall_time_s: f64,
+}
+
+struct Visit<'a> {
+    plan: &'a HullPlan,
+}
+
+impl TreeVisitor for Visit<'_> {
+    type Output = Result<HullReport, CliError>;
+
+    fn visit<const N: usize, const S: usize, D: Dynamics<N> + Sync>(
+        self,
+        model: &D,
+        _ptos: usize,
+        _waves: usize,
+        _locked: usize,
+    ) -> Self::Output {
+        if self.plan.coordinates.len() != N {
+            return Err(CliError::Run(format!(
+                "internal: the model of {} has {N} coordinates, the spec {}",
+                self.plan.spec_origin,
+                self.plan.coordinates.len()
+            )));
+        }
+        execute::<N, D>(self.plan, model)
+    }
+}
+
+/// The extra CSV columns: the other coordinates, each PTO's power, η, the excitation.
+fn extra_columns(p: &HullPlan) -> Vec<String> {
+    let mut cols = Vec::new();
+    for (_, c) in p
+        .coordinates
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != p.chosen)
+    {
+        cols.push(format!("q_{}", c.name));
+        cols.push(format!("q_{}_dot", c.name));
+    }
+    for c in p.coordinates.iter().filter(|c| c.pto.is_some()) {
+        cols.push(format!("power_{}_w", c.name));
+    }
+    cols.push("eta".into());
+    for r in &p.hydro.rotations {
+        cols.push(format!("m_exc_{}_nm", r.rotation.name()));
+    }
+    cols
+}
+
+fn row<const N: usize>(p: &HullPlan, t: f64, y: &[f64; P], extra: &mut Vec<f64>) -> Sample {
+    let mut angle = [0.0; 3];
+    for (i, c) in p.coordinates.iter().enumerate() {
+        if let Some(r) = c.rotation {
+            angle[r.index()] = y[i];
+        }
+    }
+    extra.clear();
+    for i in (0..N).filter(|&i| i != p.chosen) {
+        extra.extend([y[i], y[N + i]]);
+    }
+    let total = push_powers::<N>(p, t, y, extra);
+    let mut m = [0.0; 16];
+    let nr = p.hydro.rotations.len();
+    let eta = p.waves.at(t, &mut m[..nr]);
+    extra.push(eta);
+    extra.extend_from_slice(&m[..nr]);
+    let k = p.chosen;
+    Sample {
+        t,
+        eps: y[k],
+        eps_dot: y[N + k],
+        power_w: total,
+        angle,
+        c_pto: p.coordinates[k].pto.map_or(0.0, |j| p.pto[j].c_pto(t)),
+    }
+}
+
+fn push_powers<const N: usize>(p: &HullPlan, t: f64, y: &[f64], extra: &mut Vec<f64>) -> f64 {
+    let mut total = 0.0;
+    for (i, c) in p.coordinates.iter().enumerate() {
+        if let Some(k) = c.pto {
+            let w = pto::power(p.pto[k].c_pto(t), y[N + i]);
+            total += w;
+            extra.push(w);
+        }
+    }
+    total
+}
+
+fn execute<const N: usize, D: Dynamics<N> + ?Sized>(
+    p: &HullPlan,
+    model: &D,
+) -> Result<HullReport, CliError> {
+    let started = Instant::now();
+    let cfg = HullRunConfig {
+        t0: 0.0,
+        t_end: p.duration,
+        y0: p.y0.clone(),
+        pto: p.pto.clone(),
+        locked: p.locked.clone(),
+        integrator: p.integrator,
+    };
+    let mut outputs = RunOutputs::open(
+        p.out.as_deref(),
+        p.plot.as_deref(),
+        &extra_columns(p),
+        cfg.t0,
+        cfg.t_end,
+    )?;
+    let mut meters: Vec<PowerMeter> = p
+        .coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
+        .collect();
+    let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
+    let mut scratch = Vec::new();
+    let mut max_total_w = push_powers::<N>(p, 0.0, &cfg.y0, &mut scratch);
+    let mut each_step = |step: &Step<'_, P>| {
+        progress.tick(step.t_new);
+        scratch.clear();
+        max_total_w = max_total_w.max(push_powers::<N>(p, step.t_new, &step.y_new, &mut scratch));
+        ControlFlow::Continue(())
+    };
+    let mut extra = Vec::new();
+    let mut grid = outputs.wants_samples().then(|| {
+        GridSampler::new(p.dt_out, |t, y: [f64; P]| {
+            let s = row::<N>(p, t, &y, &mut extra);
+            outputs.push(&s, &extra)
+        })
+    });
+    let result = run_hull::<D, _, N, P>(
+        model,
+        &p.hydro,
+        &p.waves,
+        &cfg,
+        &mut (&mut meters, &mut each_step, &mut grid),
+    );
+    progress.finish();
+    let end = result.map_err(|e| match e {
+        TreeRunError::Loads(msg) => CliError::Usage(format!("{}: {msg}", p.spec_origin)),
+        TreeRunError::Integrate(e) => run_failed(e),
+    })?;
+    let total_mean: f64 = meters.iter().map(PowerMeter::mean_w).sum();
+    let (rows, csv_renamed, stdout_closed) =
+        match outputs.close(|| labels(p, model.flavour_name(), total_mean, max_total_w))? {
+            Closed::Done { rows, csv_renamed } => (rows, csv_renamed, false),
+            Closed::StdoutClosed { rows } => (rows, false, true),
+        };
+    Ok(HullReport {
+        end,
+        meters,
+        max_total_w,
+        flavour: model.flavour_name(),
+        rows,
+        csv_renamed,
+        stdout_closed,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn sea_text(s: &gyro_engine::output::WavesSummary) -> String {
+    match s.kind {
+        "regular" => format!(
+            "regular waves H = {} m, T = {} s, heading {}°",
+            short(s.height_m),
+            short(s.period_s),
+            short(s.heading_deg)
+        ),
+        _ => format!(
+            "JONSWAP H_s = {} m, T_p = {} s, γ = {}, heading {}°, {}, seed {}, {} components",
+            short(s.height_m),
+            short(s.period_s),
+            short(s.gamma.unwrap_or(0.0)),
+            short(s.heading_deg),
+            s.spreading.map_or("long-crested".to_owned(), |x| format!(
+                "cos-2s spreading s = {}",
+                short(x)
+            )),
+            s.seed.unwrap_or(0),
+            s.components.unwrap_or(0)
+        ),
+    }
+}
+
+fn labels(p: &HullPlan, flavour: &str, mean_w: f64, max_w: f64) -> PlotLabels {
+    PlotLabels {
+        title: format!(
+            "gyro-sim: {} (hull with BEM data, {} coordinates, {flavour}), {}; shown: {}",
+            p.spec_origin,
+            p.coordinates.len(),
+            integrator_text(&p.integrator),
+            p.coordinates[p.chosen].name
+        ),
+        subtitle: format!(
+            "{}  ·  total mean power {} W, max {} W",
+            sea_text(&p.sea_summary),
+            short(mean_w),
+            short(max_w)
+        ),
+        mean_power_w: Some(mean_w),
+    }
+}
+
+fn summary(p: &HullPlan, r: &HullReport) -> Summary {
+    let n = p.coordinates.len();
+    let k = p.chosen;
+    let coordinates = p
+        .coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| CoordinateSummary {
+            name: c.name.clone(),
+            q: r.end.y[i],
+            q_dot: r.end.y[n + i],
+            pto: c.pto.map(|j| {
+                let m = &r.meters[j];
+                PtoSummary {
+                    c_pto: [p.pto[j].c_pto(0.0), p.pto[j].c_pto(p.duration)],
+                    mean_power_w: m.mean_w(),
+                    max_power_w: m.max_w(),
+                    energy_j: m.energy_j(),
+                }
+            }),
+        })
+        .collect();
+    let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
+    Summary {
+        model: p.model.name(),
+        flavour: r.flavour,
+        spec: p.spec_origin.clone(),
+        integrator: p.integrator.name(),
+        excitation: ExcitationSummary {
+            kind: p.sea_summary.kind,
+            amplitude_deg: [0.0; 3],
+            period_s: Some(p.sea_summary.period_s),
+            direction: None,
+            period_range_s: None,
+            sweep: None,
+            waves: Some(p.sea_summary.clone()),
+        },
+        c_pto: chosen_law.map_or([0.0; 2], |l| [l.c_pto(0.0), l.c_pto(p.duration)]),
+        duration_s: p.duration,
+        dt_out_s: p.dt_out,
+        mean_power_w: r.meters.iter().map(PowerMeter::mean_w).sum(),
+        max_power_w: r.max_total_w,
+        energy_j: r.meters.iter().map(PowerMeter::energy_j).sum(),
+        final_state: FinalState {
+            t: r.end.t,
+            eps: r.end.y[k],
+            eps_dot: r.end.y[n + k],
+        },
+        steps_accepted: r.end.stats.accepted,
+        steps_rejected: r.end.stats.rejected,
+        rhs_evaluations: r.end.stats.rhs_evals,
+        wall_time_s: r.wall_time_s,
+        rows_written: r.rows,
+        out: p.out.as_ref().map(|x| x.display().to_string()),
+        plot: p.plot.as_ref().map(|x| x.display().to_string()),
+        provenance: Provenance::of_this_process(p.source.clone(), p.model.name(), r.flavour),
+        coordinates: Some(coordinates),
+        max_reaction_nm: None,
+    }
+}
+
+fn human(p: &HullPlan, s: &Summary) -> String {
+    let fits: Vec<String> = p
+        .hydro
+        .rotations
+        .iter()
+        .map(|r| {
+            format!(
+                "{} order {} (R² {:.4}, {:.4})",
+                r.rotation.name(),
+                r.fit.order(),
+                r.fit.r2_damping,
+                r.fit.r2_added_mass
+            )
+        })
+        .collect();
+    let mut lines = vec![
+        format!(
+            "gyro-sim simulate: hull with BEM data, {} coordinates, {} model ({}), {}",
+            p.coordinates.len(),
+            s.model,
+            s.flavour,
+            integrator_text(&p.integrator)
+        ),
+        format!("  spec        {}", s.spec),
+        format!("  waves       {}", sea_text(&p.sea_summary)),
+        format!(
+            "  radiation   {} ({} states)",
+            fits.join(", "),
+            p.hydro.states()
+        ),
+        format!(
+            "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
+            short(s.duration_s),
+            s.steps_accepted,
+            s.steps_rejected,
+            s.rhs_evaluations,
+            short(s.wall_time_s)
+        ),
+    ];
+    for c in s.coordinates.iter().flatten() {
+        let power = c.pto.as_ref().map_or(String::new(), |t| {
+            format!(
+                ", mean power {} W, max {} W",
+                short(t.mean_power_w),
+                short(t.max_power_w)
+            )
+        });
+        lines.push(format!(
+            "  {:<11} final {} rad, {} rad/s{power}",
+            c.name,
+            short(c.q),
+            short(c.q_dot)
+        ));
+    }
+    lines.push(format!(
+        "  power       total mean {} W, max {} W (absorbed, Σ c_PTO q̇²)",
+        short(s.mean_power_w),
+        short(s.max_power_w)
+    ));
+    lines.join("\n")
+}
