@@ -16,6 +16,7 @@
 //! components ([`waves`]).
 
 pub mod linear;
+pub mod report;
 pub mod run;
 pub mod waves;
 

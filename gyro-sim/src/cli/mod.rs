@@ -18,6 +18,7 @@ pub mod args;
 pub mod budget;
 pub mod chirp_map;
 pub mod figures;
+pub mod hydro;
 pub mod outputs;
 pub mod power_map;
 pub mod progress;
@@ -83,6 +84,13 @@ pub enum Command {
     PowerMap(Box<power_map::PowerMapArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),
+    /// A hull's BEM data as the runs use it: radiation fit, natural periods, RAO.
+    ///
+    /// For a spec with [platform.hull.hydro]: per free rotation the rigid inertia, A∞ and
+    /// C, the order, R² and poles of the radiation state-space fit, the natural period and
+    /// the free-decay period of the linear Cummins model with the gyros locked, and the
+    /// response amplitude operator at the data's periods of 3–20 s.
+    Hydro(Box<hydro::HydroArgs>),
 }
 
 /// Why a command failed.
@@ -129,6 +137,7 @@ pub fn main() -> ExitCode {
         Command::ChirpMap(a) => chirp_map::main(&a),
         Command::PowerMap(a) => power_map::main(&a),
         Command::Figures(a) => figures::main(&a),
+        Command::Hydro(a) => hydro::main(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
