@@ -209,3 +209,88 @@ fn jonswap_record_matches_its_target() {
         assert_ne!(sea.elevation(100.0), other.elevation(100.0));
     }
 }
+
+/// Mean PTO power of the two units of `iswec-like` (generated model) in a regular wave,
+/// over the whole periods of the last half of the run.
+struct MeanPower<'a> {
+    hydro: &'a HullHydro,
+    sea: Sea,
+    c_pto: f64,
+    duration: f64,
+}
+
+impl gyro_engine::model::TreeVisitor for MeanPower<'_> {
+    type Output = f64;
+
+    fn visit<const N: usize, const S: usize, D: Dynamics<N> + Clone + Send + Sync + 'static>(
+        self,
+        model: &D,
+        ptos: usize,
+        _waves: usize,
+        _locked: usize,
+    ) -> f64 {
+        let waves = WaveField::new(&self.sea, self.hydro).unwrap();
+        let cfg = HullRunConfig {
+            t0: 0.0,
+            t_end: self.duration,
+            y0: vec![0.0; 2 * N],
+            pto: vec![PtoLaw::Constant(self.c_pto); ptos],
+            locked: vec![],
+            integrator: Integrator::dop853(1e-9, 1e-9),
+        };
+        let period = self.sea.period;
+        let from = self.duration - (self.duration / 2.0 / period).floor() * period;
+        let (mut energy, mut last) = (0.0, None::<f64>);
+        let mut grid = GridSampler::new(0.01, |t, y: [f64; P]| {
+            if t >= from - 1e-9 {
+                let p: f64 = (N - ptos..N)
+                    .map(|i| self.c_pto * y[N + i] * y[N + i])
+                    .sum();
+                if let Some(prev) = last {
+                    energy += 0.5 * (prev + p) * 0.01;
+                }
+                last = Some(p);
+            }
+            ControlFlow::Continue(())
+        });
+        run_hull::<D, _, N, P>(model, self.hydro, &waves, &cfg, &mut grid).unwrap();
+        energy / (self.duration - from)
+    }
+}
+
+/// Budal and Falnes: a body absorbing through one mode takes at most |X a|²/(8 B(ω)) from
+/// a regular wave. The two units absorb through the hull's pitch (their roll reactions
+/// cancel in a following sea); no c_PTO of the sweep, at five periods, exceeds the bound.
+#[test]
+fn pto_power_never_exceeds_the_single_mode_bound() {
+    let (spec, hydro) = iswec();
+    let pitch = hydro.rotation(Rotation::Pitch).unwrap();
+    let a = 0.25;
+    for &t in &[5.026548, 6.041524, 7.570103, 9.106066, 11.42397] {
+        let omega = TAU / t;
+        let x = pitch
+            .excitation_at(omega, 0.0, &hydro.headings_deg)
+            .unwrap();
+        let (_, b) = pitch.radiation_at(omega).unwrap();
+        let bound = (x.norm() * a).powi(2) / (8.0 * b);
+        let mut best = 0.0f64;
+        for c in [1e3, 4750.0, 2e4, 5e4, 1e5] {
+            let v = MeanPower {
+                hydro: &hydro,
+                sea: Sea::regular(2.0 * a, t, 0.0),
+                c_pto: c,
+                duration: 300.0,
+            };
+            let p = gyro_engine::generated::visit_tree(&spec, v).ok().unwrap();
+            best = best.max(p);
+            assert!(
+                p <= bound,
+                "T = {t} s, c_PTO = {c}: {p} W > bound {bound} W"
+            );
+        }
+        println!(
+            "T = {t:.3} s: best mean PTO power {best:.1} W, bound |X a|²/(8B) = {bound:.1} W ({:.1} %)",
+            100.0 * best / bound
+        );
+    }
+}
