@@ -1,0 +1,180 @@
+//! End-to-end tests of a hull with BEM data (docs/cli.md §3.6, §11): `simulate` with
+//! waves, its CSV's `eta`, the refusals, and `gyro-sim hydro`.
+
+mod common;
+
+use std::fs;
+
+use common::{Out, run, s, workspace_file};
+use serde_json::Value;
+
+/// Exit 2 with one `error:` line containing each of `words`.
+fn usage(o: &Out, words: &[&str]) {
+    assert_eq!(o.code, 2, "exit {}, stderr {}", o.code, o.stderr);
+    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
+    for w in words {
+        assert!(o.stderr.contains(w), "no {w:?} in {}", o.stderr);
+    }
+}
+
+fn iswec() -> String {
+    s(&workspace_file("model-spec/specs/iswec-like.toml")).to_owned()
+}
+
+#[test]
+fn regular_waves_give_eta_and_the_excitation_in_the_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("hull.csv");
+    let o = run(&[
+        "simulate",
+        "--spec",
+        &iswec(),
+        "--waves",
+        "regular",
+        "--wave-height",
+        "0.5",
+        "--period",
+        "5",
+        "--duration",
+        "60",
+        "--c-pto",
+        "4750",
+        "--out",
+        s(&csv),
+        "--json",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["excitation"]["waves"]["kind"], "regular");
+    assert_eq!(v["coordinates"].as_array().unwrap().len(), 4);
+    let text = fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let eta = header.iter().position(|h| *h == "eta").unwrap();
+    assert!(
+        header.contains(&"m_exc_pitch_nm") && header.contains(&"m_exc_roll_nm"),
+        "{header:?}"
+    );
+    // η = a cos(ωt) at O': a = 0.25 m.
+    let max = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(eta).unwrap().parse::<f64>().unwrap().abs())
+        .fold(0.0, f64::max);
+    assert!((max - 0.25).abs() < 1e-6, "{max}");
+    // A following sea pitches the hull; its roll stays 0 by symmetry.
+    let pitch = v["coordinates"][1]["q"].as_f64().unwrap();
+    let roll = v["coordinates"][0]["q"].as_f64().unwrap();
+    assert!(pitch.abs() > 1e-3 && roll.abs() < 1e-12, "{v}");
+}
+
+#[test]
+fn jonswap_with_the_same_seed_is_the_same_run() {
+    let args = |seed: &str| {
+        run(&[
+            "simulate",
+            "--spec",
+            &iswec(),
+            "--waves",
+            "jonswap",
+            "--hs",
+            "1.5",
+            "--tp",
+            "7",
+            "--spreading",
+            "8",
+            "--heading",
+            "30",
+            "--seed",
+            seed,
+            "--duration",
+            "40",
+            "--json",
+        ])
+    };
+    let (a, b, c) = (args("7"), args("7"), args("8"));
+    assert_eq!(a.code, 0, "{}", a.stderr);
+    let q = |o: &Out| {
+        let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+        v["coordinates"][1]["q"].as_f64().unwrap()
+    };
+    assert_eq!(q(&a), q(&b));
+    assert_ne!(q(&a), q(&c));
+}
+
+#[test]
+fn wrong_flags_on_the_wrong_spec_kind_are_usage_errors() {
+    let hull = iswec();
+    let o = run(&["simulate", "--spec", &hull, "--pitch-deg", "5"]);
+    usage(&o, &["--pitch-deg", "pitch is free"]);
+    let o = run(&["simulate", "--spec", &hull, "--yaw-deg", "5"]);
+    usage(&o, &["--yaw-deg", "yaw is held"]);
+    let o = run(&["simulate", "--spec", &hull, "--wave-moment", "pitch=1e6"]);
+    usage(&o, &["--wave-moment", "BEM data"]);
+    let o = run(&["simulate", "--spec", &hull, "--chirp", "up"]);
+    usage(&o, &["--chirp"]);
+    let o = run(&[
+        "simulate", "--spec", &hull, "--waves", "regular", "--hs", "2",
+    ]);
+    usage(&o, &["--hs", "jonswap only"]);
+    let o = run(&[
+        "simulate", "--spec", &hull, "--waves", "regular", "--period", "40",
+    ]);
+    usage(&o, &["--period", "within the BEM data"]);
+    let o = run(&["simulate", "--waves", "jonswap"]);
+    usage(&o, &["--waves", "BEM data", "prescribed"]);
+    let twin = s(&workspace_file("model-spec/specs/hull-pitch.toml")).to_owned();
+    let o = run(&["simulate", "--spec", &twin, "--heading", "30"]);
+    usage(&o, &["--heading", "--wave-moment"]);
+    let o = run(&["hydro", "--spec", &twin]);
+    usage(&o, &["--spec", "BEM data"]);
+}
+
+#[test]
+fn a_spec_disagreeing_with_its_files_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = fs::read_to_string(workspace_file("model-spec/specs/iswec-like.toml")).unwrap();
+    let stem = workspace_file("hydro-data/iswec_box");
+    let text = text
+        .replace("\"../../hydro-data/iswec_box\"", &format!("{:?}", s(&stem)))
+        .replace("22599174.375", "22624312.5");
+    let path = dir.path().join("bad.toml");
+    fs::write(&path, text).unwrap();
+    let o = run(&["simulate", "--spec", s(&path), "--duration", "1"]);
+    usage(
+        &o,
+        &[
+            "platform.hull.stiffness[1]",
+            "22599174.375",
+            "found 22624312.5",
+        ],
+    );
+    // A missing file is named.
+    let text = fs::read_to_string(&path)
+        .unwrap()
+        .replace("iswec_box\"", "nothing\"");
+    fs::write(&path, text).unwrap();
+    let o = run(&["hydro", "--spec", s(&path)]);
+    usage(&o, &["nothing.1", "nothing.3", "nothing.hst", "3 missing"]);
+}
+
+#[test]
+fn hydro_reports_the_fit_periods_and_rao() {
+    let o = run(&["hydro", "--spec", &iswec(), "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let rot = v["rotations"].as_array().unwrap();
+    assert_eq!(rot.len(), 2);
+    for r in rot {
+        assert!(r["r2_damping"].as_f64().unwrap() >= 0.99, "{r}");
+        assert!(r["r2_added_mass"].as_f64().unwrap() >= 0.99, "{r}");
+        let t = r["decay_period_s"].as_f64().unwrap();
+        assert!(t > 4.0 && t < 5.0, "{r}");
+    }
+    let o = run(&["hydro", "--spec", &iswec()]);
+    assert_eq!(o.code, 0);
+    assert!(
+        o.stdout.contains("pitch") && o.stdout.contains("RAO"),
+        "{}",
+        o.stdout
+    );
+}
