@@ -7,9 +7,10 @@
 //! * [`fit`]: the radiation memory as a stable state-space system, fitted to
 //!   B(ω) + iω (A(ω) − A∞) by vector fitting;
 //!
-//! A crate of its own, not a module of `gyro-engine`, because `cargo xtask gen` needs it
-//! too (to bake a hull's C and A∞ from its files into the generated equations) and
-//! xtask cannot depend on the engine, which holds the very files it generates.
+//! A crate of its own, not a module of `gyro-engine`: the formats and the fit know no
+//! spec and no equations of motion, so they build and test in seconds without the
+//! generated code, and another tool can use them (the engine's `hull` module joins them
+//! to a spec). It depends on faer and thiserror only.
 
 pub mod error;
 pub mod fit;
