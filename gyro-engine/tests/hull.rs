@@ -39,16 +39,14 @@ fn locked(spec: &Spec) -> Spec {
     s
 }
 
-/// Runs `model` in `sea` for `duration` s and returns the samples of coordinate `k`
-/// every `dt`, with η.
+/// Runs the hull alone (`model` with both joints locked at 0) in `sea` for `duration` s
+/// from `y0` and returns the samples of coordinate `k` every 0.05 s.
 fn run<D: Dynamics<N>, const N: usize>(
     model: &D,
     hydro: &HullHydro,
     sea: &Sea,
     duration: f64,
     y0: Vec<f64>,
-    pto: Vec<PtoLaw>,
-    locked: Vec<f64>,
     k: usize,
 ) -> Vec<(f64, f64)> {
     let waves = WaveField::new(sea, hydro).unwrap();
@@ -56,8 +54,8 @@ fn run<D: Dynamics<N>, const N: usize>(
         t0: 0.0,
         t_end: duration,
         y0,
-        pto,
-        locked,
+        pto: vec![],
+        locked: vec![0.0, 0.0],
         integrator: Integrator::dop853(1e-9, 1e-9),
     };
     let mut out = Vec::new();
@@ -106,16 +104,7 @@ fn locked_gyro_pitch_rao_matches_the_frequency_domain() {
     for &t in &[5.026548, 6.041524, 7.570103, 9.106066, 11.42397, 13.08997] {
         let omega = TAU / t;
         let sea = Sea::regular(2.0 * a, t, 0.0);
-        let samples = run(
-            &model,
-            &hydro,
-            &sea,
-            300.0,
-            vec![0.0; 4],
-            vec![],
-            vec![0.0, 0.0],
-            1,
-        );
+        let samples = run(&model, &hydro, &sea, 300.0, vec![0.0; 4], 1);
         let got = amplitude_at(&samples, omega, 150.0);
         let want = a * pitch.rao(omega, 0.0, &hydro.headings_deg, inertia).unwrap();
         let err = (got / want - 1.0).abs();
@@ -146,8 +135,6 @@ fn free_decay_has_the_linear_natural_period() {
         &calm,
         30.0,
         vec![0.0, 5f64.to_radians(), 0.0, 0.0],
-        vec![],
-        vec![0.0, 0.0],
         1,
     );
     // Downward zero crossings, interpolated.

@@ -104,10 +104,8 @@ impl<D: Dynamics<N> + ?Sized, const N: usize, const P: usize> System<P> for Hull
         let mut dx = [0.0; P];
         let (a, _, _) = self.evaluate(t, y, &mut dx[2 * N..]);
         let mut out = [0.0; P];
-        for i in 0..N {
-            out[i] = y[N + i];
-            out[N + i] = a[i];
-        }
+        out[..N].copy_from_slice(&y[N..2 * N]);
+        out[N..2 * N].copy_from_slice(&a);
         out[2 * N..].copy_from_slice(&dx[2 * N..]);
         out
     }
