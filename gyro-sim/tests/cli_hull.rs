@@ -178,3 +178,39 @@ fn hydro_reports_the_fit_periods_and_rao() {
         o.stdout
     );
 }
+
+/// On a prescribed platform, --heading splits --pitch-deg's wave slope: pitch A cos β,
+/// roll −A sin β (docs/hydro.md §5).
+#[test]
+fn heading_splits_a_prescribed_slope_into_roll_and_pitch() {
+    for spec in [None, Some("twin-gyro")] {
+        let path =
+            spec.map(|n| s(&workspace_file(&format!("model-spec/specs/{n}.toml"))).to_owned());
+        let mut args = vec![
+            "simulate",
+            "--pitch-deg",
+            "8",
+            "--heading",
+            "30",
+            "--duration",
+            "5",
+            "--json",
+        ];
+        if let Some(p) = &path {
+            args.extend(["--spec", p.as_str()]);
+        }
+        let o = run(&args);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+        let amp = &v["excitation"]["amplitude_deg"];
+        let (roll, pitch) = (amp[0].as_f64().unwrap(), amp[1].as_f64().unwrap());
+        assert!(
+            (roll + 4.0).abs() < 1e-12 && (pitch - 8.0 * 30f64.to_radians().cos()).abs() < 1e-12,
+            "{amp}"
+        );
+    }
+    let o = run(&["simulate", "--heading", "30", "--roll-deg", "2"]);
+    usage(&o, &["--roll-deg", "--heading"]);
+    let o = run(&["simulate", "--heading", "30", "--hs", "2"]);
+    usage(&o, &["--hs", "BEM data"]);
+}

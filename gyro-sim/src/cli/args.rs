@@ -448,6 +448,38 @@ impl ExcitationArgs {
         free: &[Rotation],
     ) -> Result<(PlatformMotionChoice, ExcitationSummary), CliError> {
         let amp = self.harmonic.free_amplitudes_deg(free)?;
+        self.build_amplitudes(duration, amp)
+    }
+
+    /// [`build`](Self::build) for a prescribed platform in waves of heading `heading_deg`
+    /// (docs/hydro.md §5): --pitch-deg is the amplitude A of the wave slope the platform
+    /// follows, split into pitch A cos β and roll −A sin β (for η = a cos(ωt − k·x), a
+    /// pitch θ > 0 puts the bow down and a roll δ > 0 lifts +y: θ = −∂η/∂x, δ = +∂η/∂y).
+    /// An explicit --roll-deg is refused: the heading sets it.
+    pub fn build_with_heading(
+        &self,
+        duration: f64,
+        heading_deg: f64,
+    ) -> Result<(PlatformMotionChoice, ExcitationSummary), CliError> {
+        if super::explicit("roll_deg") {
+            return Err(CliError::Usage(format!(
+                "--roll-deg: expected nothing with --heading (the heading splits --pitch-deg's wave slope into roll and pitch), found {}",
+                self.harmonic.roll_deg.text
+            )));
+        }
+        let mut amp = self.harmonic.amplitudes_deg()?;
+        let (s, c) = heading_deg.to_radians().sin_cos();
+        let a = amp[1];
+        amp[0] = -a * s;
+        amp[1] = a * c;
+        self.build_amplitudes(duration, amp)
+    }
+
+    fn build_amplitudes(
+        &self,
+        duration: f64,
+        amp: [f64; 3],
+    ) -> Result<(PlatformMotionChoice, ExcitationSummary), CliError> {
         let internal = |e: gyro_engine::excitation::ExcitationError| CliError::Usage(e.to_string());
         match self.chirp {
             None => {
@@ -711,6 +743,11 @@ pub struct SeaChoice {
 impl WaveArgs {
     /// The first wave flag given, if any (they need a hull with BEM data).
     pub fn given(&self) -> Option<&'static str> {
+        self.given_except("")
+    }
+
+    /// The first wave flag given other than `skip`, if any.
+    pub fn given_except(&self, skip: &str) -> Option<&'static str> {
         [
             ("--waves", self.waves.is_some()),
             ("--wave-height", self.wave_height.is_some()),
@@ -723,7 +760,7 @@ impl WaveArgs {
             ("--components", self.components.is_some()),
         ]
         .into_iter()
-        .find_map(|(flag, given)| given.then_some(flag))
+        .find_map(|(flag, given)| (given && flag != skip).then_some(flag))
     }
 
     /// The sea: `period` is --period's (regular waves); `band` the BEM data's frequencies.

@@ -223,6 +223,18 @@ pub struct CheckedFlags {
     pub excitation: ExcitationSummary,
 }
 
+/// `--heading` alone (no other wave flag): on a prescribed platform it splits the wave
+/// slope into roll and pitch ([`ExcitationArgs::build_with_heading`]).
+pub(super) fn prescribed_heading(a: &SimulateArgs) -> Result<Option<f64>, CliError> {
+    let Some(h) = &a.waves.heading else {
+        return Ok(None);
+    };
+    if a.waves.waves.is_some() {
+        return Ok(None);
+    }
+    Ok(Some(finite("--heading", h, "a finite heading in degrees")?))
+}
+
 /// Checks every flag (before any file is read or created).
 fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
     let duration = positive("--duration", &a.duration, "a positive number of seconds")?;
@@ -231,7 +243,10 @@ fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
     let eps_dot0 = finite("--eps-dot0", &a.eps_dot0, "a finite rate in rad/s")?;
     let integrator = a.integrator.build()?;
     let pto = a.pto.validate()?;
-    let (waves, excitation) = a.excitation.build(duration)?;
+    let (waves, excitation) = match prescribed_heading(a)? {
+        Some(beta) => a.excitation.build_with_heading(duration, beta)?,
+        None => a.excitation.build(duration)?,
+    };
     check_work(duration, &waves, &integrator)?;
     if (a.out.is_some() || a.plot.is_some()) && duration / dt_out > MAX_ROWS {
         return Err(CliError::flag(

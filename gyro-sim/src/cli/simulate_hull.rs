@@ -45,7 +45,14 @@ pub fn is_hull(spec: &Spec) -> bool {
 
 /// The wave flags on a spec without BEM data: exit 2 naming the flag.
 pub fn refuse_wave_flags(waves: &WaveArgs, read: &ReadSpec) -> Result<(), CliError> {
-    match waves.given() {
+    // --heading on a prescribed platform splits the wave slope (simulate.rs): the other
+    // wave flags are the ones to name.
+    let given = if read.spec.platform.free.is_empty() {
+        waves.given_except("--heading")
+    } else {
+        waves.given()
+    };
+    match given {
         Some(flag) => Err(CliError::Usage(format!(
             "{flag}: expected a hull with BEM data ([platform.hull.hydro]), found {}, whose platform motion is {}",
             read.origin,

@@ -201,9 +201,14 @@ pub fn visit_model<V: TreeVisitor>(
 fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<TreePlan, CliError> {
     let spec = &read.spec;
     require_full(a.spec.model, read)?;
-    let (waves, excitation) = a
-        .excitation
-        .build_with_free(c.duration, &free_rotations(spec))?;
+    let (waves, excitation) = match super::simulate::prescribed_heading(a)? {
+        Some(beta) if spec.platform.free.is_empty() => {
+            a.excitation.build_with_heading(c.duration, beta)?
+        }
+        _ => a
+            .excitation
+            .build_with_free(c.duration, &free_rotations(spec))?,
+    };
     let harmonic = matches!(waves, PlatformMotionChoice::Harmonic(_));
     let setup = TreeSetup::new(spec, &a.tree, [c.eps0, c.eps_dot0], harmonic)?;
     let pto = spec
