@@ -1,7 +1,9 @@
 //! A hull with BEM data (`iswec-like`): one hour (3,600 s) of JONSWAP sea (H_s = 2 m,
 //! T_p = 7 s, γ = 3.3, cos-2s spreading s = 10, 200 components) on the generated
 //! specialised model with both units' PTOs at 4,750 N m s/rad, DOP853 at rtol = atol =
-//! 1e-9 (the CLI's default), no output; and reading the shipped WAMIT files and fitting
+//! 1e-9 (the CLI's default), the excitation tabulated as `simulate` does, the state of
+//! 16 numbers the CLI picks for it (8 coordinates and rates, 8 radiation states), no
+//! output; and reading the shipped WAMIT files and fitting
 //! both rotations' radiation memory (`HullHydro::load`). Targets (issue 14): ≤ 0.2 s and
 //! ≤ 50 ms.
 
@@ -11,7 +13,7 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use gyro_engine::generated::iswec_like;
 use gyro_engine::hull::HullHydro;
-use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
+use gyro_engine::hull::run::{HullRunConfig, run_hull};
 use gyro_engine::hull::waves::{JonswapSea, Sea, WaveField};
 use gyro_engine::integrate::NoObserver;
 use gyro_engine::pto::PtoLaw;
@@ -46,7 +48,7 @@ fn bench(c: &mut Criterion) {
         },
         band,
     );
-    let waves = WaveField::new(&sea, &hydro).unwrap();
+    let waves = WaveField::new(&sea, &hydro).unwrap().tabulated(0.0, 3600.0);
     let model = iswec_like::Model::new(&iswec_like::Params::from_spec(&spec));
     let cfg = HullRunConfig {
         t0: 0.0,
@@ -57,9 +59,7 @@ fn bench(c: &mut Criterion) {
         integrator: Integrator::dop853(1e-9, 1e-9),
     };
     g.bench_function("jonswap_3600s", |b| {
-        b.iter(|| {
-            run_hull::<_, _, 4, HULL_STATES>(&model, &hydro, &waves, &cfg, &mut NoObserver).unwrap()
-        })
+        b.iter(|| run_hull::<_, _, 4, 16>(&model, &hydro, &waves, &cfg, &mut NoObserver).unwrap())
     });
     g.finish();
 }

@@ -173,6 +173,22 @@ pub struct WaveField {
     /// `[rotation][component]`.
     moment: Vec<Vec<c64>>,
     period: f64,
+    table: Option<Table>,
+}
+
+/// η and the moments tabulated on a uniform grid with their time derivatives, for
+/// cubic Hermite interpolation: a sea of K components costs K sines per evaluation
+/// summed directly, a few multiplications from the table. The table is built by phasor
+/// recurrence (`e^{iω(t + Δt)} = e^{iωt} e^{iωΔt}`, recomputed exactly every 256 points
+/// so rounding does not drift).
+#[derive(Clone, Debug)]
+struct Table {
+    t0: f64,
+    dt: f64,
+    /// Channels per point: η, then each rotation's moment.
+    channels: usize,
+    /// `[point][channel] → (value, derivative)`, flattened.
+    data: Vec<f64>,
 }
 
 /// A component the data cannot excite (outside its frequencies or headings).
@@ -232,7 +248,49 @@ impl WaveField {
                 .collect(),
             moment,
             period: sea.period,
+            table: None,
         })
+    }
+
+    /// The field tabulated over `[t0, t1]` every `ω_max`-period / 32 for cubic Hermite
+    /// interpolation (the error of which is below (ω Δt)⁴/384 ≈ 4e-6 of a component's
+    /// amplitude at the highest frequency, less below it); outside the span the sum is
+    /// evaluated directly. Worth it for seas of many components.
+    pub fn tabulated(mut self, t0: f64, t1: f64) -> Self {
+        let w_max = self.omega.iter().copied().fold(0.0, f64::max);
+        if w_max <= 0.0 || t1 <= t0 {
+            return self;
+        }
+        let dt = TAU / w_max / 32.0;
+        let points = ((t1 - t0) / dt).ceil() as usize + 2;
+        let channels = 1 + self.moment.len();
+        let mut data = vec![0.0; points * channels * 2];
+        for (k, &w) in self.omega.iter().enumerate() {
+            let coeffs: Vec<c64> = std::iter::once(self.eta[k])
+                .chain(self.moment.iter().map(|m| m[k]))
+                .collect();
+            let step = c64::from_polar(1.0, w * dt);
+            let mut p = c64::new(0.0, 0.0);
+            for n in 0..points {
+                if n % 256 == 0 {
+                    p = c64::from_polar(1.0, w * (t0 + n as f64 * dt));
+                }
+                let row = &mut data[n * channels * 2..(n + 1) * channels * 2];
+                for (c, z) in coeffs.iter().enumerate() {
+                    let v = z * p;
+                    row[2 * c] += v.re;
+                    row[2 * c + 1] -= w * v.im;
+                }
+                p *= step;
+            }
+        }
+        self.table = Some(Table {
+            t0,
+            dt,
+            channels,
+            data,
+        });
+        self
     }
 
     /// The number of free rotations it excites.
@@ -248,6 +306,11 @@ impl WaveField {
     /// The excitation moments at `t` into `out` (one per rotation), and η(t).
     #[inline]
     pub fn at(&self, t: f64, out: &mut [f64]) -> f64 {
+        if let Some(table) = &self.table
+            && let Some(eta) = table.at(t, out)
+        {
+            return eta;
+        }
         out.iter_mut().for_each(|o| *o = 0.0);
         let mut eta = 0.0;
         for (k, &w) in self.omega.iter().enumerate() {
@@ -273,10 +336,91 @@ impl WaveField {
     }
 }
 
+impl Table {
+    /// Cubic Hermite interpolation at t: η returned, the moments into `out`; `None`
+    /// outside the table.
+    #[inline]
+    fn at(&self, t: f64, out: &mut [f64]) -> Option<f64> {
+        let x = (t - self.t0) / self.dt;
+        let n = x.floor();
+        if !(n >= 0.0) {
+            return None;
+        }
+        let n = n as usize;
+        let w = self.channels * 2;
+        if (n + 2) * w > self.data.len() {
+            return None;
+        }
+        let u = x - n as f64;
+        let (u2, u3) = (u * u, u * u * u);
+        let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+        let h10 = (u3 - 2.0 * u2 + u) * self.dt;
+        let h01 = -2.0 * u3 + 3.0 * u2;
+        let h11 = (u3 - u2) * self.dt;
+        let (a, b) = (
+            &self.data[n * w..(n + 1) * w],
+            &self.data[(n + 1) * w..(n + 2) * w],
+        );
+        let f =
+            |c: usize| h00 * a[2 * c] + h10 * a[2 * c + 1] + h01 * b[2 * c] + h11 * b[2 * c + 1];
+        for (c, o) in out.iter_mut().enumerate().take(self.channels - 1) {
+            *o = f(c + 1);
+        }
+        Some(f(0))
+    }
+}
+
 /// The wave slope's split for a prescribed platform: a long wave of elevation amplitude
 /// a and wavenumber k tilts the surface by k a, `[roll, pitch]` ∝ `[sin β, cos β]`
 /// (docs/hydro.md §5).
 pub fn slope_split(heading_deg: f64) -> [f64; 2] {
     let b = heading_deg * PI / 180.0;
     [b.sin(), b.cos()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A field of 200 components with random coefficients, direct and tabulated.
+    fn field() -> WaveField {
+        let mut rng = SplitMix64::new(9);
+        let n = 200;
+        let omega: Vec<f64> = (0..n).map(|k| 0.3 + 2.7 * k as f64 / n as f64).collect();
+        let mut c = || c64::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5);
+        let eta = (0..n).map(|_| c()).collect();
+        let moment = (0..2)
+            .map(|_| (0..n).map(|_| c() * 1e5).collect())
+            .collect();
+        WaveField {
+            omega,
+            eta,
+            moment,
+            period: 7.0,
+            table: None,
+        }
+    }
+
+    #[test]
+    fn the_table_interpolates_the_sum() {
+        let direct = field();
+        let table = field().tabulated(0.0, 500.0);
+        let scale_eta: f64 = direct.eta.iter().map(|z| z.norm()).sum();
+        let scale_m: f64 = direct.moment[0].iter().map(|z| z.norm()).sum();
+        let mut worst: f64 = 0.0;
+        for k in 0..5000 {
+            let t = 0.0997 * k as f64;
+            let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+            let (ea, eb) = (direct.at(t, &mut a), table.at(t, &mut b));
+            worst = worst.max((ea - eb).abs() / scale_eta);
+            worst = worst.max((a[1] - b[1]).abs() / scale_m);
+        }
+        // The Hermite bound (ω Δt)⁴/384 at the top frequency is 4e-6 of an amplitude;
+        // the sum's errors are far below the sum of the amplitudes.
+        assert!(worst < 4e-6, "{worst}");
+        // Beyond the table: the direct sum.
+        let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+        assert_eq!(direct.at(600.0, &mut a), table.at(600.0, &mut b));
+        assert_eq!(direct.elevation(3.0), table.elevation(3.0));
+    }
 }

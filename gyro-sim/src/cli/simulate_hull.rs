@@ -13,6 +13,10 @@ use std::time::Instant;
 
 use gyro_engine::hull::HullHydro;
 use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
+
+/// The smaller state a hull run can take (2N + R ≤ 16: iswec-like's 8 + 8); runs that
+/// need more take [`HULL_STATES`]. Each size is one monomorphisation.
+const SMALL_STATES: usize = 16;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
@@ -32,8 +36,6 @@ use super::simulate::{
     CheckedFlags, Delivery, SimulateArgs, deliver, integrator_text, run_failed, short,
 };
 use super::simulate_tree::{Coordinate, TreeSetup, require_full, visit_model};
-
-const P: usize = HULL_STATES;
 
 /// Whether a spec is a hull with BEM data.
 pub fn is_hull(spec: &Spec) -> bool {
@@ -169,6 +171,12 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, 
     let sea = a.waves.build(a.excitation.harmonic.period()?, band)?;
     let waves =
         WaveField::new(&sea.sea, &hydro).map_err(|e| CliError::Usage(format!("--heading: {e}")))?;
+    // Many components: tabulated for cubic Hermite interpolation (docs/hydro.md §5).
+    let waves = if sea.sea.components.len() > 1 {
+        waves.tabulated(0.0, c.duration)
+    } else {
+        waves
+    };
     let setup = TreeSetup::new(spec, &a.tree, [c.eps0, c.eps_dot0], false)?;
     let pto = spec
         .coordinates()
@@ -203,7 +211,9 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, 
 
 /// What a run produced.
 struct HullReport {
-    end: Outcome<P>,
+    end_t: f64,
+    end_y: Vec<f64>,
+    stats: gyro_engine::integrate::Stats,
     meters: Vec<PowerMeter>,
     max_total_w: f64,
     flavour: &'static str,
@@ -234,7 +244,11 @@ impl TreeVisitor for Visit<'_> {
                 self.plan.coordinates.len()
             )));
         }
-        execute::<N, D>(self.plan, model)
+        if 2 * N + self.plan.hydro.states() <= SMALL_STATES {
+            execute::<N, SMALL_STATES, D>(self.plan, model)
+        } else {
+            execute::<N, HULL_STATES, D>(self.plan, model)
+        }
     }
 }
 
@@ -260,7 +274,12 @@ fn extra_columns(p: &HullPlan) -> Vec<String> {
     cols
 }
 
-fn row<const N: usize>(p: &HullPlan, t: f64, y: &[f64; P], extra: &mut Vec<f64>) -> Sample {
+fn row<const N: usize, const P: usize>(
+    p: &HullPlan,
+    t: f64,
+    y: &[f64; P],
+    extra: &mut Vec<f64>,
+) -> Sample {
     let mut angle = [0.0; 3];
     for (i, c) in p.coordinates.iter().enumerate() {
         if let Some(r) = c.rotation {
@@ -300,7 +319,7 @@ fn push_powers<const N: usize>(p: &HullPlan, t: f64, y: &[f64], extra: &mut Vec<
     total
 }
 
-fn execute<const N: usize, D: Dynamics<N> + ?Sized>(
+fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
     p: &HullPlan,
     model: &D,
 ) -> Result<HullReport, CliError> {
@@ -338,7 +357,7 @@ fn execute<const N: usize, D: Dynamics<N> + ?Sized>(
     let mut extra = Vec::new();
     let mut grid = outputs.wants_samples().then(|| {
         GridSampler::new(p.dt_out, |t, y: [f64; P]| {
-            let s = row::<N>(p, t, &y, &mut extra);
+            let s = row::<N, P>(p, t, &y, &mut extra);
             outputs.push(&s, &extra)
         })
     });
@@ -360,8 +379,11 @@ fn execute<const N: usize, D: Dynamics<N> + ?Sized>(
             Closed::Done { rows, csv_renamed } => (rows, csv_renamed, false),
             Closed::StdoutClosed { rows } => (rows, false, true),
         };
+    let end: Outcome<P> = end;
     Ok(HullReport {
-        end,
+        end_t: end.t,
+        end_y: end.y.to_vec(),
+        stats: end.stats,
         meters,
         max_total_w,
         flavour: model.flavour_name(),
@@ -424,8 +446,8 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
         .enumerate()
         .map(|(i, c)| CoordinateSummary {
             name: c.name.clone(),
-            q: r.end.y[i],
-            q_dot: r.end.y[n + i],
+            q: r.end_y[i],
+            q_dot: r.end_y[n + i],
             pto: c.pto.map(|j| {
                 let m = &r.meters[j];
                 PtoSummary {
@@ -459,13 +481,13 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
         max_power_w: r.max_total_w,
         energy_j: r.meters.iter().map(PowerMeter::energy_j).sum(),
         final_state: FinalState {
-            t: r.end.t,
-            eps: r.end.y[k],
-            eps_dot: r.end.y[n + k],
+            t: r.end_t,
+            eps: r.end_y[k],
+            eps_dot: r.end_y[n + k],
         },
-        steps_accepted: r.end.stats.accepted,
-        steps_rejected: r.end.stats.rejected,
-        rhs_evaluations: r.end.stats.rhs_evals,
+        steps_accepted: r.stats.accepted,
+        steps_rejected: r.stats.rejected,
+        rhs_evaluations: r.stats.rhs_evals,
         wall_time_s: r.wall_time_s,
         rows_written: r.rows,
         out: p.out.as_ref().map(|x| x.display().to_string()),
