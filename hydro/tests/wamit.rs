@@ -148,7 +148,7 @@ fn negative_diagonal_damping_is_located() {
         &err,
         HydroErrorKind::NegativeDamping,
         Some(10),
-        &["tiny.1:10:", "B(5,5) at PER = 4 s", "≥ 0"],
+        &["tiny.1:10:", "B(5,5) (pitch) at PER = 4 s", "≥ 0"],
     );
     // Off the diagonal, a negative coupling is physical.
     let d = {

@@ -218,7 +218,10 @@ impl Radiation {
     pub fn check_dof(&self, path: &Path, dof: usize) -> Result<(), HydroError> {
         let d = dof - 1;
         let name = super::DOF_NAMES[d];
-        if let Some(k) = self.block_given.iter().position(|g| !g[d][d]) {
+        // The first such block in the file (the blocks are stored by increasing ω,
+        // the file has them by increasing period).
+        let missing = (0..self.omega.len()).filter(|&k| !self.block_given[k][d][d]);
+        if let Some(k) = missing.min_by_key(|&k| self.lines[k]) {
             return Err(HydroError::at(
                 path,
                 self.lines[k],
