@@ -343,7 +343,8 @@ impl Table {
     fn at(&self, t: f64, out: &mut [f64]) -> Option<f64> {
         let x = (t - self.t0) / self.dt;
         let n = x.floor();
-        if !(n >= 0.0) {
+        // NaN and times before the table both fall back to the direct sum.
+        if n.is_nan() || n < 0.0 {
             return None;
         }
         let n = n as usize;
