@@ -53,6 +53,13 @@ impl RotationHydro {
         ))
     }
 
+    /// The fitted memory's B(ω) and A(ω) − A∞: the real part of K̂(iω) and its
+    /// imaginary part over ω.
+    pub fn fitted_at(&self, omega: f64) -> (f64, f64) {
+        let z = self.memory.eval(c64::new(0.0, omega));
+        (z.re, z.im / omega)
+    }
+
     /// The amplitude of the rotation per unit wave amplitude, `|X(ω, β)| / |Z(ω)|`
     /// (rad/m), with every other coordinate held.
     pub fn rao(&self, omega: f64, heading_deg: f64, headings: &[f64], inertia: f64) -> Option<f64> {

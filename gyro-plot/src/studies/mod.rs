@@ -13,6 +13,7 @@
 //! temporary file of [`crate::plot::png_temp_file`] and rename it when complete.
 
 pub mod chirp_map;
+pub mod hydro;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;

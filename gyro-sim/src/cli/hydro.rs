@@ -2,6 +2,8 @@
 //! radiation fit of each free rotation, its natural periods with the gyros locked and its
 //! response amplitude operator.
 
+use std::path::PathBuf;
+
 use clap::Args;
 use gyro_engine::hull::report::HydroReport;
 
@@ -9,7 +11,7 @@ use super::CliError;
 use super::args::SpecArgs;
 use super::simulate::short;
 use super::simulate_hull::{is_hull, load_hydro};
-use super::study::{emit, emit_json};
+use super::study::{PlotFile, check_plot, emit, emit_json};
 
 /// The flags of `gyro-sim hydro`.
 #[derive(Debug, Args)]
@@ -20,10 +22,16 @@ pub struct HydroArgs {
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
+
+    /// Draw each free rotation's B(ω) and A(ω) − A∞, data against the fit, into a PNG
+    /// (1600×1100); the name must end in .png.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Runs the command.
 pub fn main(a: &HydroArgs) -> Result<(), CliError> {
+    check_plot(a.plot.as_deref(), &[])?;
     let read = a.spec.read()?;
     if !is_hull(&read.spec) {
         return Err(CliError::Usage(format!(
@@ -33,6 +41,19 @@ pub fn main(a: &HydroArgs) -> Result<(), CliError> {
     }
     let hydro = load_hydro(&read)?;
     let report = HydroReport::of(&read.spec, &hydro);
+    if let Some(plot) = PlotFile::claim(a.plot.as_deref())? {
+        let data = gyro_plot::studies::hydro::compute(&hydro);
+        let labels = gyro_plot::studies::Labels {
+            title: format!("gyro-sim hydro: {}", read.origin),
+            subtitle: format!(
+                "radiation memory of each free rotation: BEM data ({}, dots) against the fitted state space (line)",
+                report.radiation_file
+            ),
+        };
+        plot.write(!a.json, |p| {
+            gyro_plot::studies::hydro::render(p, &data, &labels)
+        })?;
+    }
     if a.json {
         return emit_json("hydro", &report);
     }
