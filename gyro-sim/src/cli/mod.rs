@@ -32,11 +32,13 @@ pub mod chirp_map;
 pub mod continuation;
 pub mod csv_out;
 pub mod figures;
+pub mod hydro;
 pub mod outputs;
 pub mod power_map;
 pub mod progress;
 pub mod regime;
 pub mod simulate;
+pub mod simulate_hull;
 pub mod simulate_tree;
 pub mod study;
 pub mod study_model;
@@ -134,6 +136,13 @@ pub enum Command {
     /// Checks that every case of the study is there (naming the missing ids) and prints
     /// what the study's own command prints, provenance and timing aside.
     Merge(Box<cases::MergeArgs>),
+    /// A hull's BEM data as the runs use it: radiation fit, natural periods, RAO.
+    ///
+    /// For a spec with [platform.hull.hydro]: per free rotation the rigid inertia, A∞ and
+    /// C, the order, R² and poles of the radiation state-space fit, the natural period and
+    /// the free-decay period of the linear Cummins model with the gyros locked, and the
+    /// response amplitude operator at the data's periods of 3–20 s.
+    Hydro(Box<hydro::HydroArgs>),
 }
 
 /// Why a command failed.
@@ -189,6 +198,7 @@ pub fn main() -> ExitCode {
         Command::Cases(a) => cases::cases_main(&a),
         Command::RunCases(a) => cases::run_cases_main(&a),
         Command::Merge(a) => cases::merge_main(&a),
+        Command::Hydro(a) => hydro::main(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

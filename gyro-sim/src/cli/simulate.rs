@@ -23,7 +23,7 @@ use gyro_plot::plot::PlotLabels;
 use super::CliError;
 use super::args::{
     ExcitationArgs, IntegratorArgs, Num, PlatformMotionChoice, PtoArgs, PtoChoice, ReadSpec,
-    SpecArgs, TreeArgs, finite, num, positive,
+    SpecArgs, TreeArgs, WaveArgs, finite, num, positive,
 };
 use super::budget;
 use super::outputs::{Closed, Columns, RunOutputs};
@@ -64,6 +64,9 @@ pub struct SimulateArgs {
 
     #[command(flatten)]
     pub tree: TreeArgs,
+
+    #[command(flatten)]
+    pub waves: WaveArgs,
 
     #[command(flatten)]
     pub integrator: IntegratorArgs,
@@ -146,6 +149,10 @@ pub struct Simulated {
 pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> {
     let checked = check_flags(args)?;
     let read = args.spec.read()?;
+    if super::simulate_hull::is_hull(&read.spec) {
+        return super::simulate_hull::run(args, checked, read, keep);
+    }
+    super::simulate_hull::refuse_wave_flags(&args.waves, &read)?;
     if !read.spec.is_single_gimbal() {
         return super::simulate_tree::run(args, checked, read, keep);
     }
@@ -247,6 +254,18 @@ pub struct CheckedFlags {
     pub excitation: ExcitationSummary,
 }
 
+/// `--heading` alone (no other wave flag): on a prescribed platform it splits the wave
+/// slope into roll and pitch ([`ExcitationArgs::build_with_heading`]).
+pub(super) fn prescribed_heading(a: &SimulateArgs) -> Result<Option<f64>, CliError> {
+    let Some(h) = &a.waves.heading else {
+        return Ok(None);
+    };
+    if a.waves.waves.is_some() {
+        return Ok(None);
+    }
+    Ok(Some(finite("--heading", h, "a finite heading in degrees")?))
+}
+
 /// Checks every flag (before any file is read or created).
 fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
     let duration = positive("--duration", &a.duration, "a positive number of seconds")?;
@@ -255,7 +274,10 @@ fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
     let eps_dot0 = finite("--eps-dot0", &a.eps_dot0, "a finite rate in rad/s")?;
     let integrator = a.integrator.build()?;
     let pto = a.pto.validate()?;
-    let (waves, excitation) = a.excitation.build(duration)?;
+    let (waves, excitation) = match prescribed_heading(a)? {
+        Some(beta) => a.excitation.build_with_heading(duration, beta)?,
+        None => a.excitation.build(duration)?,
+    };
     check_work(duration, &waves, &integrator)?;
     if (a.out.is_some() || a.plot.is_some()) && duration / dt_out > MAX_ROWS {
         return Err(CliError::flag(

@@ -434,8 +434,13 @@ pub fn json(args: &SweepPtoArgs, progress: &dyn Progress) -> Result<String, CliE
         || prepared.bounds(best),
         || prepared.bounds(ramp.as_ref().and_then(|r| r.optimum)),
     );
-    let ramp = ramp.as_ref().map(|r| prepared.ramp_json(r, ramp_bounds.as_ref()));
-    to_json("sweep-pto", &prepared.json(&points, best, bounds.as_ref(), ramp))
+    let ramp = ramp
+        .as_ref()
+        .map(|r| prepared.ramp_json(r, ramp_bounds.as_ref()));
+    to_json(
+        "sweep-pto",
+        &prepared.json(&points, best, bounds.as_ref(), ramp),
+    )
 }
 
 /// Runs the command.
