@@ -415,7 +415,7 @@ fn bounds_sentence(cols: &[Fig12Column]) -> String {
         .filter(|c| c.optimum.is_some() && c.above().is_none())
         .map(|c| match &c.bounds {
             Some(Err(e)) => format!("{} s ({e})", draw::num(c.period_s)),
-            _ => format!("{} s (none up to the ramp's end)", draw::num(c.period_s)),
+            _ => format!("{} s (none above it)", draw::num(c.period_s)),
         })
         .collect();
     let missing = if missing.is_empty() {
@@ -576,9 +576,8 @@ mod tests {
             r.ours[3],
             "The bifurcation bounding each optimum's orbit from above, by continuation from \
              the steady state at the optimal c_PTO (c_PTO there, margin): none; 0 of 0 are \
-             folds; none found at 3 s (none up to the ramp's end), 6 s (none up to the ramp's \
-             end), 9 s (none up to the ramp's end), 12 s (none up to the ramp's end), 15 s \
-             (none up to the ramp's end)."
+             folds; none found at 3 s (none above it), 6 s (none above it), 9 s (none above \
+             it), 12 s (none above it), 15 s (none above it)."
         );
     }
 
