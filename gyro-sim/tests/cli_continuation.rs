@@ -326,3 +326,29 @@ fn sweep_pto_optima_report_their_margin_to_the_fold() {
     let note = v["optimum"]["bifurcation_note"].as_str().unwrap();
     assert!(note.contains("full model"), "{note}");
 }
+
+/// `--from-largest-basin` starts from the periodic attractor with the largest basin at
+/// `--from`: at 0.3 Hz, c_PTO = 0, a period-4 orbit, which exists only below c_PTO ≈ 2.17,
+/// where it was born by a period doubling (its branch ends there).
+#[test]
+fn the_largest_basin_at_0_3_hz_is_born_at_a_period_doubling() {
+    let v = json(&[
+        "continuation",
+        "--period",
+        "3.3333333333333335",
+        "--from-largest-basin",
+        "--from",
+        "0",
+        "--to",
+        "300",
+    ]);
+    check_branches(&v);
+    let b = &v["branches"][0];
+    assert_eq!(b["forcing_periods"], 4, "{b}");
+    assert_eq!(b["end"], "period-doubling");
+    let pd = &b["bifurcations"][0];
+    assert_eq!(pd["kind"], "period-doubling");
+    let c = pd["c_pto"].as_f64().unwrap();
+    assert!((2.1..2.2).contains(&c), "{c}");
+    assert_ne!(v["from_state"], serde_json::json!([0.0, 0.0]));
+}
