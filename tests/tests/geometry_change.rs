@@ -62,7 +62,7 @@ fn check_geometry(spec_rel: &str, spec_text: &str, crate_dir: &Path) {
     let manifest = format!(
         "[package]\nname = \"regen-check\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\n\
          [dependencies]\ngyro-engine = {{ path = {:?} }}\nmodel-spec = {{ path = {:?} }}\n\n\
-         [workspace]\n",
+         [workspace]\n\n[profile.dev]\ndebug = false\n",
         root.join("gyro-engine"),
         root.join("model-spec")
     );
@@ -77,6 +77,8 @@ fn check_geometry(spec_rel: &str, spec_text: &str, crate_dir: &Path) {
         .args(["build", "--quiet", "--offline", "--manifest-path"])
         .arg(crate_dir.join("Cargo.toml"))
         .env("CARGO_TARGET_DIR", &target)
+        // No incremental cache: it is written once and would double the directory's size.
+        .env("CARGO_INCREMENTAL", "0")
         .status()
         .expect("cargo runs");
     assert!(
