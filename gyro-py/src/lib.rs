@@ -372,7 +372,7 @@ fn simulate<'py>(
     Ok((summary, columns.names, arrays))
 }
 
-/// A study (`regime`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
+/// A study (`regime`, `attractors`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
 /// prints.
 #[pyfunction]
 #[pyo3(signature = (spec, argv))]
@@ -384,6 +384,10 @@ fn study(py: Python<'_>, spec: Option<PyRef<'_, Spec>>, argv: Vec<String>) -> Py
             Command::Regime(mut a) => {
                 a.spec.preloaded = read;
                 gyro_sim::cli::regime::json(&a)
+            }
+            Command::Attractors(mut a) => {
+                a.case.spec.preloaded = read;
+                gyro_sim::cli::attractors::json(&a, &())
             }
             Command::SweepPto(mut a) => {
                 a.spec.preloaded = read;
@@ -436,9 +440,10 @@ fn merge_lines(
         "power-map" => Study::PowerMap,
         "sweep-pto" => Study::SweepPto,
         "chirp-map" => Study::ChirpMap,
+        "attractors" => Study::Attractors,
         other => {
             return Err(PyValueError::new_err(format!(
-                "study: expected power-map, sweep-pto or chirp-map, found {other:?}"
+                "study: expected power-map, sweep-pto, chirp-map or attractors, found {other:?}"
             )));
         }
     };

@@ -46,6 +46,21 @@ def test_sweep_and_chirp_case_lists_merge_to_the_cli_output(cli_json):
     assert without_run_details(merged) == without_run_details(theirs)
 
 
+def test_an_attractors_census_in_shards_merges_to_the_cli_output(cli_json):
+    census = dict(period=5, c_pto=4000, samples=6, seed=1, transient_periods=40, window_periods=32, lyapunov_periods=10)
+    flags = ["--period", "5", "--c-pto", "4000", "--samples", "6", "--seed", "1", "--transient-periods", "40", "--window-periods", "32", "--lyapunov-periods", "10"]
+    cases = gyro.cases("attractors", **census)
+    assert len(cases) == 6 and len({c["id"] for c in cases}) == 6
+    # Each case is one initial state of the quasi-random sequence.
+    assert len({tuple(c["params"]["initial_state"]) for c in cases}) == 6
+    halves = [gyro.run_cases(cases[:3]), gyro.run_cases(cases[3:])]
+    assert all(r["seed"] == 1 for h in halves for r in h)
+    merged = gyro.merge(halves[1] + halves[0])
+    theirs = cli_json("attractors", *flags)
+    assert without_run_details(merged) == without_run_details(theirs)
+    assert abs(sum(a["basin_fraction"] for a in merged["attractors"]) - 1) < 1e-12
+
+
 def test_a_case_of_a_changed_spec_is_refused(tmp_path):
     path = tmp_path / "mine.toml"
     path.write_text(spec_file("horizontal-flywheel.toml").read_text())

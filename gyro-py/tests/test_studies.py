@@ -9,6 +9,8 @@ from conftest import optional, spec_file, without_run_details
 STUDIES = [
     (gyro.regime, dict(period=5, c_pto=4000, transient_periods=20, window_periods=48, lyapunov_periods=20),
      ["regime", "--period", "5", "--c-pto", "4000", "--transient-periods", "20", "--window-periods", "48", "--lyapunov-periods", "20"]),
+    (gyro.attractors, dict(period=5, c_pto=4000, samples=6, seed=3, transient_periods=40, window_periods=32, lyapunov_periods=10),
+     ["attractors", "--period", "5", "--c-pto", "4000", "--samples", "6", "--seed", "3", "--transient-periods", "40", "--window-periods", "32", "--lyapunov-periods", "10"]),
     (gyro.sweep_pto, dict(period=5, c_range=(0, 8000), steps=3, ramp=True, ramp_periods=60, transient_periods=10, lyapunov_periods=0),
      ["sweep-pto", "--period", "5", "--c-range", "0:8000", "--steps", "3", "--ramp", "--ramp-periods", "60", "--transient-periods", "10", "--lyapunov-periods", "0"]),
     (gyro.chirp_map, dict(amplitudes_deg=[6, 10], duration=600, window_cycles=12, series=True),

@@ -361,3 +361,92 @@ fn shards_default_from_the_slurm_array_and_bad_inputs_exit_2() {
         o.stderr
     );
 }
+
+/// A census of 6 initial states at T = 5 s (two coexisting rotations there).
+const CENSUS: [&str; 14] = [
+    "--period",
+    "5",
+    "--c-pto",
+    "4000",
+    "--samples",
+    "6",
+    "--seed",
+    "2",
+    "--transient-periods",
+    "40",
+    "--window-periods",
+    "32",
+    "--lyapunov-periods",
+    "10",
+];
+
+#[test]
+fn an_attractors_census_in_two_shards_merges_to_the_unsharded_census() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = vec!["cases", "attractors"];
+    args.extend(CENSUS);
+    let listed = run(&args);
+    assert_eq!(listed.code, 0, "{}", listed.stderr);
+    let cases = dir.path().join("cases.jsonl");
+    fs::write(&cases, &listed.stdout).unwrap();
+    let first: Value = serde_json::from_str(listed.stdout.lines().next().unwrap()).unwrap();
+    assert_eq!(listed.stdout.lines().count(), 6);
+    assert_eq!(
+        first["params"]["initial_state"].as_array().unwrap().len(),
+        2
+    );
+
+    let cases = cases.display().to_string();
+    let mut files = Vec::new();
+    for k in 0..2 {
+        let out = dir.path().join(format!("r{k}.jsonl")).display().to_string();
+        let shard = format!("{k}/2");
+        let o = run(&["run-cases", &cases, "--out", &out, "--shard", &shard, "-q"]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        files.push(out);
+    }
+    let seeds: Vec<Value> = files
+        .iter()
+        .flat_map(|f| lines(Path::new(f)))
+        .map(|l| serde_json::from_str::<Value>(&l).unwrap()["seed"].clone())
+        .collect();
+    assert_eq!(seeds.len(), 6);
+    assert!(
+        seeds.iter().all(|v| v == 2),
+        "each result names its seed: {seeds:?}"
+    );
+
+    let mut merge = vec![
+        "merge",
+        &files[0],
+        &files[1],
+        "--as",
+        "attractors",
+        "--json",
+    ];
+    let merged = run(&merge);
+    assert_eq!(merged.code, 0, "{}", merged.stderr);
+    let mut direct = vec!["attractors"];
+    direct.extend(CENSUS);
+    direct.push("--json");
+    let unsharded = run(&direct);
+    assert_eq!(unsharded.code, 0, "{}", unsharded.stderr);
+    let (a, _) = split_provenance(merged.stdout.trim());
+    let (b, _) = split_provenance(unsharded.stdout.trim());
+    assert_eq!(
+        a, b,
+        "the merged census is the unsharded one, byte for byte"
+    );
+
+    // Only power-map's tables are rebuilt without --json.
+    merge.pop();
+    let o = run(&merge);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--json"), "{}", o.stderr);
+    // A case list has no plot.
+    let mut plotted = vec!["cases", "attractors", "--plot", "x.png"];
+    plotted.extend(CENSUS);
+    let o = run(&plotted);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--plot"), "{}", o.stderr);
+}

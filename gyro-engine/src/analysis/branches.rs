@@ -42,7 +42,7 @@
 //! ([`lyapunov`](super::lyapunov)) is the rigorous test.
 
 /// The number of branches of a series.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BranchCount {
     /// N branches, 1 ≤ N ≤ 16 (the series repeats every N points).
     Periodic(usize),

@@ -31,9 +31,11 @@ use super::series::{amplitude_mean_series, never_changes_sign};
 use super::strobe::{StrobeSample, StroboscopicSampler};
 use super::{DenseStep, end_tolerance};
 use crate::excitation::Excitation;
+use serde::{Deserialize, Serialize};
 
-/// What one window of a run shows.
-#[derive(Clone, Debug, PartialEq)]
+/// What one window of a run shows (serializable: a case list's worker sends it to the
+/// merge that groups a census).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WindowSummary {
     /// Window start t_s, s.
     pub t_start: f64,

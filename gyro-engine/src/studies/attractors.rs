@@ -198,6 +198,22 @@ pub fn census<R: OneCoordinate + ?Sized>(
         let opts = RegimeOptions { y0, ..*regime };
         converged_steady_state(model, jacobian, excitation, c_pto, &opts)
     })?;
+    census_from(model, jacobian, excitation, c_pto, states, regime, outcomes)
+}
+
+/// The census from each initial state's outcome of [`converged_steady_state`], in the
+/// order of `states`: the grouping, and each attractor's Lyapunov exponent from its first
+/// member. The outcomes may have been computed elsewhere (a case list's shards).
+pub fn census_from<R: OneCoordinate + ?Sized>(
+    model: &R,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    states: &[[f64; 2]],
+    regime: &RegimeOptions,
+    outcomes: Vec<(SteadyState, Option<Vec<Complex>>)>,
+) -> Result<Census, StudyError> {
+    assert_eq!(states.len(), outcomes.len(), "an outcome per initial state");
     let (steady, multipliers): (Vec<SteadyState>, Vec<Option<Vec<Complex>>>) =
         outcomes.into_iter().unzip();
     let (labels, members) = group(&steady);

@@ -20,13 +20,14 @@ pub mod sweep;
 use crate::integrate::IntegrateError;
 
 pub use attractors::{
-    Attractor, AttractorOptions, Census, attractors, census, grid_states, quasi_random_states,
+    Attractor, AttractorOptions, Census, attractors, census, census_from, converged_steady_state,
+    grid_states, quasi_random_states,
 };
 pub use chirp_map::{
     ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_map, chirp_response,
 };
 pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
-pub use regime::{RegimeOptions, RegimeReport, regime};
+pub use regime::{RegimeOptions, RegimeReport, SteadyState, regime};
 pub use sweep::{
     RampOptimum, RampPoint, RampSweep, SweepOptimum, best, optimum, ramp_sweep, sweep_fixed,
 };

@@ -16,7 +16,7 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::{Options, State, Step};
 use crate::pto::PtoLaw;
 use crate::simulate::{Integrator, OneCoordinate, RunConfig};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Forcing periods of the Lyapunov run that are not averaged: the tangent vector starts
 /// in an arbitrary direction, (1, 1)/√2, and until it has turned into the most expanding
@@ -110,7 +110,7 @@ pub fn regime<R: OneCoordinate + ?Sized>(
 
 /// The steady state of one run: the classified window, its ε̇_m series, and the state at
 /// the window's start (where the Lyapunov exponent's run begins).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SteadyState {
     /// The window's summary.
     pub summary: WindowSummary,

@@ -11,8 +11,8 @@ keyword left at ``None`` takes the command line's default.
 >>> gyro.power_map(periods="4:6:1", amplitudes_deg="6,8").to_xarray()
 
 ``simulate`` returns a :class:`Run` (numpy arrays named as the CSV's columns, and the
-summary ``--json`` prints); ``regime``, ``sweep_pto``, ``chirp_map`` and ``power_map``
-return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
+summary ``--json`` prints); ``regime``, ``attractors``, ``sweep_pto``, ``chirp_map`` and
+``power_map`` return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
 ``run_cases`` and ``merge`` are the case lists of ``gyro-sim cases``, ``run-cases`` and
 ``merge``; :mod:`gyro.dask` runs them on a Dask cluster.
 
@@ -40,6 +40,7 @@ __all__ = [
     "SweepPto",
     "simulate",
     "regime",
+    "attractors",
     "sweep_pto",
     "chirp_map",
     "power_map",
@@ -83,6 +84,18 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         **_HARMONIC,
         **_TREE,
         "c_pto": _NUM,
+        **_STEADY,
+        **_TOLERANCES,
+    },
+    "attractors": {
+        "model": _CHOICE,
+        **_HARMONIC,
+        **_TREE,
+        "c_pto": _NUM,
+        "eps0_range": _PAIR,
+        "eps_dot0_range": _PAIR,
+        "samples": _COUNT,
+        "seed": _COUNT,
         **_STEADY,
         **_TOLERANCES,
     },
@@ -432,6 +445,40 @@ def regime(
     return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("regime", given, ["--json"]))))
 
 
+def attractors(
+    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    *,
+    roll_deg: Optional[float] = None,
+    pitch_deg: Optional[float] = None,
+    yaw_deg: Optional[float] = None,
+    period: Optional[float] = None,
+    c_pto: Optional[float] = None,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
+    eps0_range: Union[None, str, Sequence[float]] = None,
+    eps_dot0_range: Union[None, str, Sequence[float]] = None,
+    transient_periods: Optional[int] = None,
+    window_periods: Optional[int] = None,
+    lyapunov_periods: Optional[int] = None,
+    coordinate: Optional[str] = None,
+    q0: Optional[Mapping[str, float]] = None,
+    wave_moment: Optional[Mapping[str, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    model: Optional[str] = None,
+) -> StudyResult:
+    """The coexisting attractors of one harmonic case and their basin fractions, as
+    ``gyro-sim attractors --json`` (docs/cli.md §12): the steady state of :func:`regime`
+    from ``samples`` quasi-random initial states, grouped into attractors.
+
+    Defaults (None): ``samples=64``, ``seed=0``, ``eps0_range=(-pi, pi)``,
+    ``eps_dot0_range=(-3, 3)``, the rest as :func:`regime`.
+    """
+    given = dict(locals())
+    given.pop("spec")
+    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("attractors", given, ["--json"]))))
+
+
 def sweep_pto(
     spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
     *,
@@ -518,7 +565,13 @@ def power_map(
     return PowerMap(_json.loads(_gyro.study(_spec(spec), _argv("power-map", given, ["--json"]))))
 
 
-_RESULTS = {"power-map": PowerMap, "chirp-map": ChirpMap, "sweep-pto": SweepPto}
+_RESULTS = {
+    "power-map": PowerMap,
+    "chirp-map": ChirpMap,
+    "sweep-pto": SweepPto,
+    "attractors": StudyResult,
+}
+_STUDIES = "power-map, sweep-pto, chirp-map or attractors"
 
 
 def cases(study: str, spec: Union[None, Spec, str, "_os.PathLike[str]"] = None, **flags: Any) -> List[Dict[str, Any]]:
@@ -526,12 +579,13 @@ def cases(study: str, spec: Union[None, Spec, str, "_os.PathLike[str]"] = None, 
     one dict per case with its ``id``, ``index``, ``count``, the study's ``flags`` and its
     ``params``.
 
-    ``study`` is ``"power-map"``, ``"sweep-pto"`` or ``"chirp-map"``; ``flags`` are the
-    keywords of :func:`power_map`, :func:`sweep_pto` or :func:`chirp_map`. A spec must be
+    ``study`` is ``"power-map"``, ``"sweep-pto"``, ``"chirp-map"`` or ``"attractors"``;
+    ``flags`` are the keywords of :func:`power_map`, :func:`sweep_pto`, :func:`chirp_map`
+    or :func:`attractors`. A spec must be
     the default or come from a file (the cases name it by its path).
     """
     if study not in _RESULTS:
-        raise ValueError(f"study: expected power-map, sweep-pto or chirp-map, found {study!r}")
+        raise ValueError(f"study: expected {_STUDIES}, found {study!r}")
     s = _spec(spec)
     extra = []
     if s is not None and s.path != "embedded default":
@@ -573,7 +627,7 @@ def merge(results: Iterable[Mapping[str, Any]], study: Optional[str] = None) -> 
         raise ValueError("results: expected the results of a study's cases, found none")
     study = study or results[0]["study"]
     if study not in _RESULTS:
-        raise ValueError(f"study: expected power-map, sweep-pto or chirp-map, found {study!r}")
+        raise ValueError(f"study: expected {_STUDIES}, found {study!r}")
     lines = [_json.dumps(r) for r in results]
     text = _gyro.merge_lines(lines, study, _spec_texts(results))
     return _RESULTS[study](_json.loads(text))

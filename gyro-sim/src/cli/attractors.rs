@@ -14,7 +14,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use gyro_engine::studies::{AttractorOptions, Census, attractors};
+use gyro_engine::periodic::Complex;
+use gyro_engine::studies::{
+    AttractorOptions, Census, Progress, RegimeOptions, SteadyState, attractors, census_from,
+    converged_steady_state, quasi_random_states,
+};
 use serde::Serialize;
 
 use super::CliError;
@@ -24,7 +28,7 @@ use super::progress::CaseBar;
 use super::regime::Case;
 use super::study::{
     PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power, sig,
-    study_failed,
+    study_failed, to_json,
 };
 use gyro_plot::studies::attractors::{self as plot, Starts};
 use gyro_plot::studies::{self, Labels};
@@ -243,8 +247,9 @@ impl<'a> CensusJson<'a> {
     }
 }
 
+/// What `attractors --json` prints.
 #[derive(Serialize)]
-struct AttractorsJson<'a> {
+pub struct AttractorsJson<'a> {
     #[serde(flatten)]
     case: CensusJson<'a>,
     samples: usize,
@@ -253,51 +258,139 @@ struct AttractorsJson<'a> {
     provenance: &'a gyro_engine::provenance::Provenance,
 }
 
-/// Runs the command.
-pub fn main(args: &AttractorsArgs) -> Result<(), CliError> {
+/// One initial state's outcome: its steady state as the census sees it and its orbit's
+/// Floquet multipliers (a case of `gyro-sim cases attractors`).
+pub type Outcome = (SteadyState, Option<Vec<Complex>>);
+
+/// A census's flags checked and its model loaded: what the command, the Python package
+/// and the case lists share.
+pub struct Prepared {
+    /// The case and the ranges of the starts.
+    pub census: CensusCase,
+    /// `--samples`.
+    pub samples: usize,
+    /// `--seed`.
+    pub seed: u64,
+    /// The initial states, in order (one case each).
+    pub states: Vec<[f64; 2]>,
+}
+
+/// Checks every flag and the work, loads the model (exit 2 on any failure, before
+/// anything runs).
+pub fn prepare(args: &AttractorsArgs) -> Result<Prepared, CliError> {
     budget::count("--samples", args.samples as u64, 1, "initial states")?;
     check_plot(args.plot.as_deref(), &[])?;
-    let c = args.case.case()?;
-    c.check_work("--samples", args.samples as u64)?;
-    let plot = PlotFile::claim(args.plot.as_deref())?;
-    let opts = AttractorOptions {
+    let census = args.case.case()?;
+    census.check_work("--samples", args.samples as u64)?;
+    let mut p = Prepared {
+        census,
         samples: args.samples,
-        eps0_range: c.eps0_range,
-        eps_dot0_range: c.eps_dot0_range,
         seed: args.seed,
-        regime: c.case.options,
+        states: Vec::new(),
     };
+    p.states = quasi_random_states(&p.options());
+    Ok(p)
+}
+
+impl Prepared {
+    fn options(&self) -> AttractorOptions {
+        AttractorOptions {
+            samples: self.samples,
+            eps0_range: self.census.eps0_range,
+            eps_dot0_range: self.census.eps_dot0_range,
+            seed: self.seed,
+            regime: self.census.case.options,
+        }
+    }
+
+    /// The whole census, in parallel, ticking `progress`.
+    pub fn run(&self, progress: &dyn Progress) -> Result<Census, CliError> {
+        let c = &self.census;
+        attractors(
+            &c.case.equations,
+            c.case.jacobian.as_ref(),
+            &c.case.excitation,
+            c.c_pto,
+            &self.options(),
+            progress,
+        )
+        .map_err(|e| study_failed("attractors", e))
+    }
+
+    /// The outcome from initial state `index` alone.
+    pub fn outcome(&self, index: usize) -> Result<Outcome, CliError> {
+        let c = &self.census;
+        let opts = RegimeOptions {
+            y0: self.states[index],
+            ..c.case.options
+        };
+        converged_steady_state(
+            &c.case.equations,
+            c.case.jacobian.as_ref(),
+            &c.case.excitation,
+            c.c_pto,
+            &opts,
+        )
+        .map_err(|e| study_failed("attractors", e))
+    }
+
+    /// The census from every initial state's outcome, in order: what [`run`](Self::run)
+    /// finds.
+    pub fn census_of(&self, outcomes: Vec<Outcome>) -> Result<Census, CliError> {
+        let c = &self.census;
+        census_from(
+            &c.case.equations,
+            c.case.jacobian.as_ref(),
+            &c.case.excitation,
+            c.c_pto,
+            &self.states,
+            &c.case.options,
+            outcomes,
+        )
+        .map_err(|e| study_failed("attractors", e))
+    }
+
+    /// The JSON output of `census`.
+    pub fn json<'a>(&'a self, census: &'a Census) -> AttractorsJson<'a> {
+        AttractorsJson {
+            case: CensusJson::of(&self.census),
+            samples: self.samples,
+            seed: self.seed,
+            attractors: &census.attractors,
+            provenance: &self.census.case.provenance,
+        }
+    }
+}
+
+/// What `gyro-sim attractors --json` prints for `args`, without writing anything.
+pub fn json(args: &AttractorsArgs, progress: &dyn Progress) -> Result<String, CliError> {
+    let prepared = prepare(args)?;
+    let census = prepared.run(progress)?;
+    to_json("attractors", &prepared.json(&census))
+}
+
+/// Runs the command.
+pub fn main(args: &AttractorsArgs) -> Result<(), CliError> {
+    let prepared = prepare(args)?;
+    let c = &prepared.census;
+    let plot = PlotFile::claim(args.plot.as_deref())?;
     let bar = CaseBar::new(args.report.quiet, args.samples as u64, "attractors");
-    let census = attractors(
-        &c.case.equations,
-        c.case.jacobian.as_ref(),
-        &c.case.excitation,
-        c.c_pto,
-        &opts,
-        &bar,
-    );
+    let census = prepared.run(&bar);
     bar.finish();
-    let census = census.map_err(|e| study_failed("attractors", e))?;
+    let census = census?;
     if let Some(plot) = plot {
         let starts = Starts::Samples {
             states: census.initial_states.clone(),
             labels: census.labels.clone(),
         };
         let data = c.plot_data(&census, starts)?;
-        let labels = plot_labels(&c, args, &census);
+        let labels = plot_labels(c, args, &census);
         plot.write(args.report.notes(), |p| {
             studies::attractors::render(p, &data, &labels)
         })?;
     }
     if args.report.json {
-        let out = AttractorsJson {
-            case: CensusJson::of(&c),
-            samples: args.samples,
-            seed: args.seed,
-            attractors: &census.attractors,
-            provenance: &c.case.provenance,
-        };
-        return emit_json("attractors", &out);
+        return emit_json("attractors", &prepared.json(&census));
     }
     let head = format!(
         "gyro-sim attractors: {}; {} quasi-random starts (seed {}), {}",

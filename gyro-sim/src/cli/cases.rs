@@ -42,6 +42,7 @@ use serde_json::value::RawValue;
 use serde_json::{Value, json};
 
 use super::args::{ReadSpec, TreeArgs};
+use super::attractors::{self, AttractorsArgs};
 use super::chirp_map::{self, ChirpMapArgs};
 use super::power_map::{self, PowerMapArgs};
 use super::study::{emit, study_failed, to_json};
@@ -58,6 +59,8 @@ pub enum Study {
     SweepPto,
     /// `gyro-sim chirp-map`: one case per amplitude and direction.
     ChirpMap,
+    /// `gyro-sim attractors`: one case per initial state.
+    Attractors,
 }
 
 impl Study {
@@ -67,6 +70,7 @@ impl Study {
             Study::PowerMap => "power-map",
             Study::SweepPto => "sweep-pto",
             Study::ChirpMap => "chirp-map",
+            Study::Attractors => "attractors",
         }
     }
 
@@ -95,6 +99,8 @@ pub enum CasesStudy {
     SweepPto(Box<SweepPtoArgs>),
     /// The cases of `gyro-sim chirp-map` (one per amplitude and direction).
     ChirpMap(Box<ChirpMapArgs>),
+    /// The cases of `gyro-sim attractors` (one per initial state).
+    Attractors(Box<AttractorsArgs>),
 }
 
 /// The flags of `gyro-sim run-cases`.
@@ -178,7 +184,8 @@ pub struct ResultLine {
     pub flags: Vec<String>,
     /// The case's parameters.
     pub params: Value,
-    /// The random seed of the case: none of these studies draws random numbers (`null`).
+    /// The random seed of the case: the seed of the quasi-random initial states of an
+    /// attractors case; `null` for the other studies, which draw no random numbers.
     pub seed: Option<u64>,
     /// The gyro version that computed it.
     pub gyro_version: String,
@@ -241,6 +248,7 @@ enum Prepared {
     PowerMap(power_map::Prepared),
     SweepPto(sweep_pto::Prepared),
     ChirpMap(chirp_map::Prepared),
+    Attractors(attractors::Prepared),
 }
 
 impl Prepared {
@@ -257,14 +265,33 @@ impl Prepared {
         match self {
             Prepared::PowerMap(p) => from(&p.loaded),
             Prepared::ChirpMap(p) => from(&p.loaded),
-            Prepared::SweepPto(p) => (
-                p.case.provenance.spec.sha256.as_str(),
-                p.case.equations.name(),
-                p.case.coordinate.as_deref(),
-                p.case.spec_origin.as_str(),
-            ),
+            Prepared::SweepPto(p) => regime_source(&p.case),
+            Prepared::Attractors(p) => regime_source(&p.census.case),
         }
     }
+}
+
+/// The spec's SHA-256, the model's name, the chosen coordinate and the spec's name of a
+/// harmonic case.
+fn regime_source(c: &super::regime::Case) -> (&str, &str, Option<&str>, &str) {
+    (
+        c.provenance.spec.sha256.as_str(),
+        c.equations.name(),
+        c.coordinate.as_deref(),
+        c.spec_origin.as_str(),
+    )
+}
+
+/// The parameters every case of a harmonic case shares (sweep-pto's, attractors').
+fn harmonic_params(c: &super::regime::Case) -> Value {
+    let o = &c.options;
+    json!({
+        "amplitude_deg": c.amplitude_deg, "period_s": c.excitation.period(),
+        "transient_periods": o.transient_periods,
+        "window_periods": o.window_periods,
+        "lyapunov_periods": o.lyapunov_periods,
+        "rtol": o.rtol, "atol": o.atol,
+    })
 }
 
 /// `[[name, value], …]` of `--q0` or `--wave-moment`, sorted by name.
@@ -322,6 +349,12 @@ impl Group {
                     let tree = std::mem::replace(&mut a.tree, empty_tree());
                     (Prepared::ChirpMap(p), tree)
                 }
+                Command::Attractors(mut a) => {
+                    preload(&mut a.case.spec)?;
+                    let p = attractors::prepare(&a)?;
+                    let tree = std::mem::replace(&mut a.case.tree, empty_tree());
+                    (Prepared::Attractors(p), tree)
+                }
                 _ => unreachable!("the argument vector names {}", study.name()),
             })
         })?;
@@ -370,16 +403,20 @@ impl Group {
                     })
                     .collect()
             }
+            Prepared::Attractors(p) => {
+                let mut base = harmonic_params(&p.census.case);
+                base["c_pto"] = json!(p.census.c_pto);
+                p.states
+                    .iter()
+                    .map(|y0| {
+                        let mut b = base.clone();
+                        b["initial_state"] = json!(y0);
+                        with(b)
+                    })
+                    .collect()
+            }
             Prepared::SweepPto(p) => {
-                let c = &p.case;
-                let o = &c.options;
-                let base = json!({
-                    "amplitude_deg": c.amplitude_deg, "period_s": c.excitation.period(),
-                    "transient_periods": o.transient_periods,
-                    "window_periods": o.window_periods,
-                    "lyapunov_periods": o.lyapunov_periods,
-                    "rtol": o.rtol, "atol": o.atol,
-                });
+                let base = harmonic_params(&p.case);
                 let mut v: Vec<Value> = p
                     .values
                     .iter()
@@ -409,6 +446,14 @@ impl Group {
             params,
             ids,
         })
+    }
+
+    /// The seed the study's cases were drawn with, if any.
+    fn seed(&self) -> Option<u64> {
+        match &self.prepared {
+            Prepared::Attractors(p) => Some(p.seed),
+            _ => None,
+        }
     }
 
     /// The number of cases.
@@ -486,6 +531,13 @@ impl Group {
                     json_of(&p.ramp_json(&r, p.bounds(r.optimum).as_ref()))
                 }
             },
+            Prepared::Attractors(p) => {
+                let (steady_state, floquet_multipliers) = p.outcome(index)?;
+                json_of(&AttractorOutcome {
+                    steady_state,
+                    floquet_multipliers,
+                })
+            }
         }
     }
 
@@ -507,6 +559,20 @@ impl Group {
             ))),
             Prepared::PowerMap(p) => to_json(name, &p.json(metrics)),
             Prepared::ChirpMap(p) => to_json(name, &p.json(metrics)),
+            Prepared::Attractors(p) => {
+                let outcomes = metrics
+                    .iter()
+                    .map(|m| {
+                        serde_json::from_str::<AttractorOutcome>(m.get())
+                            .map(|o| (o.steady_state, o.floquet_multipliers))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| CliError::Usage(format!("merge: an attractors outcome: {e}")))?;
+                // The grouping and each attractor's Lyapunov exponent are found here, as
+                // the command finds them (one run per attractor).
+                let census = p.census_of(outcomes)?;
+                to_json(name, &p.json(&census))
+            }
             Prepared::SweepPto(p) => {
                 let steps = p.values.len();
                 #[derive(Deserialize)]
@@ -530,6 +596,14 @@ impl Group {
             }
         }
     }
+}
+
+/// A census case's result: the steady state from its initial state and its orbit's
+/// Floquet multipliers (what the merge groups into attractors).
+#[derive(Serialize, Deserialize)]
+struct AttractorOutcome {
+    steady_state: gyro_engine::studies::SteadyState,
+    floquet_multipliers: Option<Vec<gyro_engine::periodic::Complex>>,
 }
 
 /// Serializing the results of different types behind one call.
@@ -581,23 +655,24 @@ pub fn case_lines(argv: &[String]) -> Result<Vec<String>, CliError> {
     };
     let Some((name, sm)) = m.subcommand() else {
         return Err(CliError::Usage(
-            "cases: expected a study: power-map, sweep-pto or chirp-map".to_owned(),
+            "cases: expected a study: power-map, sweep-pto, chirp-map or attractors".to_owned(),
         ));
     };
     let study = Study::from_name(name)
         .ok_or_else(|| CliError::Usage(format!("cases: no case list for {name}")))?;
-    for flag in ["out", "plot"] {
-        if sm.value_source(flag) == Some(ValueSource::CommandLine) {
-            return Err(CliError::Usage(format!(
-                "--{flag}: expected no output flag in a case list (`gyro-sim merge` prints the study's output)"
-            )));
-        }
-    }
     let cmd = Cli::command();
     let sub = cmd
         .find_subcommand("cases")
         .and_then(|c| c.find_subcommand(name))
         .ok_or_else(|| CliError::Run(format!("internal: no subcommand cases {name}")))?;
+    for flag in ["out", "plot"] {
+        let has = sub.get_arguments().any(|a| a.get_id() == flag);
+        if has && sm.value_source(flag) == Some(ValueSource::CommandLine) {
+            return Err(CliError::Usage(format!(
+                "--{flag}: expected no output flag in a case list (`gyro-sim merge` prints the study's output)"
+            )));
+        }
+    }
     let flags = given_flags(sub, sm);
     let group = Group::new(study, &flags, &SpecTexts::new())?;
     group.lines().iter().map(|c| to_json("cases", c)).collect()
@@ -686,7 +761,7 @@ fn run_one(group: &Group, case: &CaseLine) -> Result<String, CliError> {
         count: case.count,
         flags: case.flags.clone(),
         params: case.params.clone(),
-        seed: None,
+        seed: group.seed(),
         gyro_version: env!("CARGO_PKG_VERSION").to_owned(),
         spec_sha256: group.sha256.clone(),
         metrics: RawValue::from_string(metrics)
