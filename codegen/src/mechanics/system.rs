@@ -287,6 +287,54 @@ impl Numbers {
         }
         Ok([out[0], out[1], out[2]])
     }
+
+    /// Body `i`'s numbers, named after `id`; its CoG offset is measured from `origin`
+    /// (`G` for the gimbal's bodies, `its frame's origin` in a tree).
+    pub(crate) fn body(
+        &mut self,
+        b: &model_spec::Body,
+        i: usize,
+        id: &str,
+        origin: &str,
+    ) -> Result<BodyTerms, NonFiniteSpecNumber> {
+        let mass = self.number(
+            &format!("m_{id}"),
+            &format!("mass of {}, kg", b.name),
+            b.mass,
+            Source::Mass(i),
+        )?;
+        let inertia = self.vector(
+            &format!("i_{id}"),
+            &format!("principal inertia of {} about its CoG, kg m²", b.name),
+            b.inertia,
+            |k| Source::Inertia(i, k),
+        )?;
+        let offset = self.vector(
+            &format!("rho_{id}"),
+            &format!("CoG of {} from {origin}, m", b.name),
+            b.offset,
+            |k| Source::Offset(i, k),
+        )?;
+        let spin = match &b.spin {
+            Some(s) => {
+                let meaning = format!("spin rate of {}, rad/s", b.name);
+                let rate =
+                    self.number(&format!("spin_{id}"), &meaning, s.rate, Source::SpinRate(i))?;
+                axis(&format!("body[{i}].spin.axis"), s.axis)?.map(|a| {
+                    let a = self.pool.num(a);
+                    self.pool.mul(&[a, rate])
+                })
+            }
+            None => [self.pool.zero(); 3],
+        };
+        Ok(BodyTerms {
+            name: b.name.clone(),
+            mass,
+            inertia,
+            offset,
+            spin,
+        })
+    }
 }
 
 /// A structural unit axis as constants.
@@ -344,43 +392,7 @@ impl System {
                 id = format!("{id}_{i}");
             }
             used.push(id.clone());
-            let mass = n.number(
-                &format!("m_{id}"),
-                &format!("mass of {}, kg", b.name),
-                b.mass,
-                Source::Mass(i),
-            )?;
-            let inertia = n.vector(
-                &format!("i_{id}"),
-                &format!("principal inertia of {} about its CoG, kg m²", b.name),
-                b.inertia,
-                |k| Source::Inertia(i, k),
-            )?;
-            let offset = n.vector(
-                &format!("rho_{id}"),
-                &format!("CoG of {} from G, m", b.name),
-                b.offset,
-                |k| Source::Offset(i, k),
-            )?;
-            let spin = match &b.spin {
-                Some(s) => {
-                    let meaning = format!("spin rate of {}, rad/s", b.name);
-                    let rate =
-                        n.number(&format!("spin_{id}"), &meaning, s.rate, Source::SpinRate(i))?;
-                    axis(&format!("body[{i}].spin.axis"), s.axis)?.map(|a| {
-                        let a = n.pool.num(a);
-                        n.pool.mul(&[a, rate])
-                    })
-                }
-                None => [n.pool.zero(); 3],
-            };
-            bodies.push(BodyTerms {
-                name: b.name.clone(),
-                mass,
-                inertia,
-                offset,
-                spin,
-            });
+            bodies.push(n.body(b, i, &id, "G")?);
         }
         let gimbal_axis = axis("joint[0].axis", gimbal.axis)?;
         Ok(System {

@@ -321,42 +321,7 @@ fn body_terms(
     i: usize,
 ) -> Result<BodyTerms, NonFiniteSpecNumber> {
     let id = format!("{}_{i}", ident(&b.name, i));
-    let mass = n.number(
-        &format!("m_{id}"),
-        &format!("mass of {}, kg", b.name),
-        b.mass,
-        Source::Mass(i),
-    )?;
-    let inertia = n.vector(
-        &format!("i_{id}"),
-        &format!("principal inertia of {} about its CoG, kg m²", b.name),
-        b.inertia,
-        |k| Source::Inertia(i, k),
-    )?;
-    let offset = n.vector(
-        &format!("rho_{id}"),
-        &format!("CoG of {} from its frame's origin, m", b.name),
-        b.offset,
-        |k| Source::Offset(i, k),
-    )?;
-    let spin = match &b.spin {
-        Some(s) => {
-            let meaning = format!("spin rate of {}, rad/s", b.name);
-            let rate = n.number(&format!("spin_{id}"), &meaning, s.rate, Source::SpinRate(i))?;
-            axis(&format!("body[{i}].spin.axis"), s.axis)?.map(|a| {
-                let a = n.pool.num(a);
-                n.pool.mul(&[a, rate])
-            })
-        }
-        None => [n.pool.zero(); 3],
-    };
-    Ok(BodyTerms {
-        name: b.name.clone(),
-        mass,
-        inertia,
-        offset,
-        spin,
-    })
+    n.body(b, i, &id, "its frame's origin")
 }
 
 /// The hull as a body on the platform (no spin), if the spec has one.
