@@ -12,7 +12,7 @@
 //!
 //! Pictures are PNGs drawn with plotters' bitmap backend ([`render`]) in the DejaVu Sans
 //! font bundled with the crate (`assets/DejaVuSans.ttf`, registered through plotters'
-//! `ab_glyph` route), so nothing depends on system fonts or fontconfig (design §9).
+//! `ab_glyph` route), so nothing depends on system fonts or fontconfig.
 
 pub mod heatmap;
 pub mod panel;
