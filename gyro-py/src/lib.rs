@@ -372,7 +372,7 @@ fn simulate<'py>(
     Ok((summary, columns.names, arrays))
 }
 
-/// A study (`regime`, `attractors`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
+/// A study (`regime`, `attractors`, `continuation`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
 /// prints.
 #[pyfunction]
 #[pyo3(signature = (spec, argv))]
@@ -388,6 +388,10 @@ fn study(py: Python<'_>, spec: Option<PyRef<'_, Spec>>, argv: Vec<String>) -> Py
             Command::Attractors(mut a) => {
                 a.case.spec.preloaded = read;
                 gyro_sim::cli::attractors::json(&a, &())
+            }
+            Command::Continuation(mut a) => {
+                a.spec.preloaded = read;
+                gyro_sim::cli::continuation::json(&a)
             }
             Command::SweepPto(mut a) => {
                 a.spec.preloaded = read;

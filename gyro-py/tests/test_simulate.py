@@ -81,6 +81,22 @@ def test_a_spec_of_several_coordinates_has_its_extra_columns(cli, cli_json, tmp_
     assert run.summary["provenance"]["command_line"][:3] == ["gyro-sim", "simulate", f"--spec={path}"]
 
 
+def test_a_hull_in_a_jonswap_sea_is_the_cli_run(cli, tmp_path):
+    path = spec_file("iswec-like.toml")
+    flags = ["--spec", path, "--waves", "jonswap", "--hs", "1.5", "--tp", "6", "--heading", "20", "--spreading", "10", "--seed", "7", "--components", "40", "--duration", "30", "--c-pto", "4750"]
+    out = tmp_path / "sea.csv"
+    cli("simulate", *flags, "--out", out)
+    header, cols = read_csv(out)
+    run = gyro.simulate(path, waves="jonswap", hs=1.5, tp=6, heading=20, spreading=10, seed=7, components=40, duration=30, c_pto=4750)
+    assert list(run.columns) == header
+    assert "eta" in header
+    for name in header:
+        assert np.array_equal(run[name], cols[name]), name
+    assert_same_summary(run.summary, out)
+    with pytest.raises(ValueError, match=r"\bhs\b"):
+        gyro.simulate(path, waves="jonswap", hs=-1, tp=6, duration=10)
+
+
 def test_to_pandas_is_what_read_csv_makes_of_the_csv(cli, tmp_path):
     pandas = optional("pandas")
     out = tmp_path / "run.csv"

@@ -11,6 +11,8 @@ STUDIES = [
      ["regime", "--period", "5", "--c-pto", "4000", "--transient-periods", "20", "--window-periods", "48", "--lyapunov-periods", "20"]),
     (gyro.attractors, dict(period=5, c_pto=4000, samples=6, seed=3, transient_periods=40, window_periods=32, lyapunov_periods=10),
      ["attractors", "--period", "5", "--c-pto", "4000", "--samples", "6", "--seed", "3", "--transient-periods", "40", "--window-periods", "32", "--lyapunov-periods", "10"]),
+    (gyro.continuation, dict(period=5, from_=5000, to=7000, max_branches=1),
+     ["continuation", "--period", "5", "--from", "5000", "--to", "7000", "--max-branches", "1"]),
     (gyro.sweep_pto, dict(period=5, c_range=(0, 8000), steps=3, ramp=True, ramp_periods=60, transient_periods=10, lyapunov_periods=0),
      ["sweep-pto", "--period", "5", "--c-range", "0:8000", "--steps", "3", "--ramp", "--ramp-periods", "60", "--transient-periods", "10", "--lyapunov-periods", "0"]),
     (gyro.chirp_map, dict(amplitudes_deg=[6, 10], duration=600, window_cycles=12, series=True),

@@ -11,8 +11,8 @@ keyword left at ``None`` takes the command line's default.
 >>> gyro.power_map(periods="4:6:1", amplitudes_deg="6,8").to_xarray()
 
 ``simulate`` returns a :class:`Run` (numpy arrays named as the CSV's columns, and the
-summary ``--json`` prints); ``regime``, ``attractors``, ``sweep_pto``, ``chirp_map`` and
-``power_map`` return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
+summary ``--json`` prints); ``regime``, ``attractors``, ``continuation``, ``sweep_pto``,
+``chirp_map`` and ``power_map`` return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
 ``run_cases`` and ``merge`` are the case lists of ``gyro-sim cases``, ``run-cases`` and
 ``merge``; :mod:`gyro.dask` runs them on a Dask cluster.
 
@@ -41,6 +41,7 @@ __all__ = [
     "simulate",
     "regime",
     "attractors",
+    "continuation",
     "sweep_pto",
     "chirp_map",
     "power_map",
@@ -53,7 +54,7 @@ __all__ = [
 _PROG = "gyro-sim"
 
 # The kinds of flag values, and how a Python value becomes the flag's text.
-_NUM, _COUNT, _PAIR, _LIST, _CHOICE, _TEXT, _SWITCH, _NAMED = range(8)
+_NUM, _COUNT, _PAIR, _LIST, _CHOICE, _TEXT, _SWITCH, _NAMED, _STATE = range(9)
 
 _HARMONIC = {"roll_deg": _NUM, "pitch_deg": _NUM, "yaw_deg": _NUM, "period": _NUM}
 _TREE = {"coordinate": _TEXT, "q0": _NAMED, "wave_moment": _NAMED}
@@ -74,6 +75,15 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "eps0": _NUM,
         "eps_dot0": _NUM,
         **_TREE,
+        "waves": _CHOICE,
+        "wave_height": _NUM,
+        "heading": _NUM,
+        "hs": _NUM,
+        "tp": _NUM,
+        "gamma": _NUM,
+        "spreading": _NUM,
+        "seed": _COUNT,
+        "components": _COUNT,
         "integrator": _CHOICE,
         **_TOLERANCES,
         "step": _NUM,
@@ -98,6 +108,19 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "seed": _COUNT,
         **_STEADY,
         **_TOLERANCES,
+    },
+    "continuation": {
+        "model": _CHOICE,
+        **_HARMONIC,
+        "c_pto": _NUM,
+        "param": _CHOICE,
+        "from_": _NUM,
+        "to": _NUM,
+        "from_state": _STATE,
+        "from_largest_basin": _SWITCH,
+        "subharmonic": _COUNT,
+        "transient_periods": _COUNT,
+        "max_branches": _COUNT,
     },
     "sweep-pto": {
         "model": _CHOICE,
@@ -150,7 +173,8 @@ def _number(keyword: str, v: Any) -> str:
 
 def _values(keyword: str, kind: int, v: Any) -> List[str]:
     """The flag texts of one keyword's value (several for a repeated flag)."""
-    flag = "--" + keyword.replace("_", "-")
+    # `from_` is `--from` (`from` is a Python keyword).
+    flag = "--" + keyword.rstrip("_").replace("_", "-")
     if kind == _SWITCH:
         if not isinstance(v, bool):
             raise TypeError(f"{keyword}: expected True or False, found {v!r}")
@@ -159,7 +183,13 @@ def _values(keyword: str, kind: int, v: Any) -> List[str]:
         if not isinstance(v, Mapping):
             raise TypeError(f"{keyword}: expected a dict of name to value, found {v!r}")
         return [f"{flag}={k}={_number(keyword, x)}" for k, x in v.items()]
-    if kind == _PAIR and not isinstance(v, str):
+    if kind == _STATE and not isinstance(v, str):
+        try:
+            a, b = v
+        except (TypeError, ValueError):
+            raise TypeError(f"{keyword}: expected a state (eps0, eps_dot0), found {v!r}") from None
+        text = f"{_number(keyword, a)},{_number(keyword, b)}"
+    elif kind == _PAIR and not isinstance(v, str):
         try:
             a, b = v
         except (TypeError, ValueError):
@@ -387,6 +417,15 @@ def simulate(
     coordinate: Optional[str] = None,
     q0: Optional[Mapping[str, float]] = None,
     wave_moment: Optional[Mapping[str, float]] = None,
+    waves: Optional[str] = None,
+    wave_height: Optional[float] = None,
+    heading: Optional[float] = None,
+    hs: Optional[float] = None,
+    tp: Optional[float] = None,
+    gamma: Optional[float] = None,
+    spreading: Optional[float] = None,
+    seed: Optional[int] = None,
+    components: Optional[int] = None,
     integrator: Optional[str] = None,
     rtol: Optional[float] = None,
     atol: Optional[float] = None,
@@ -405,6 +444,10 @@ def simulate(
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
     of several coordinates (§3.5): ``coordinate`` (default the first joint), ``q0``
     (``{"NAME": angle, "NAME_dot": rate}``) and ``wave_moment`` (``{"pitch": N m}``).
+    A spec floating on a hull with BEM data (§3.6) takes waves in metres:
+    ``waves="regular"`` with ``wave_height`` and ``period``, or ``waves="jonswap"`` with
+    ``hs``, ``tp``, ``gamma``, ``spreading``, ``seed``, ``components``; ``heading`` in
+    degrees (on a prescribed platform it splits the wave slope into roll and pitch).
 
     Returns a :class:`Run`. Raises ``ValueError`` naming the keyword for a bad value,
     :class:`SpecError` for a bad spec file, :class:`RunError` when the run fails.
@@ -477,6 +520,37 @@ def attractors(
     given = dict(locals())
     given.pop("spec")
     return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("attractors", given, ["--json"]))))
+
+
+def continuation(
+    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    *,
+    from_: float,
+    to: float,
+    param: Optional[str] = None,
+    roll_deg: Optional[float] = None,
+    pitch_deg: Optional[float] = None,
+    yaw_deg: Optional[float] = None,
+    period: Optional[float] = None,
+    c_pto: Optional[float] = None,
+    from_state: Union[None, str, Sequence[float]] = None,
+    from_largest_basin: Optional[bool] = None,
+    subharmonic: Optional[int] = None,
+    transient_periods: Optional[int] = None,
+    max_branches: Optional[int] = None,
+    model: Optional[str] = None,
+) -> StudyResult:
+    """A periodic orbit followed in ``param`` from ``from_`` to ``to``, with its Floquet
+    multipliers and bifurcations, as ``gyro-sim continuation --json`` (docs/cli.md §14);
+    ``from_`` is the flag ``--from``.
+
+    Defaults (None): ``param="c-pto"`` (or ``"period"``, ``"pitch-deg"``), the start from
+    rest (``from_state=(eps0, eps_dot0)``, or ``from_largest_basin=True``),
+    ``transient_periods=100``, ``max_branches=3``.
+    """
+    given = dict(locals())
+    given.pop("spec")
+    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("continuation", given, ["--json"]))))
 
 
 def sweep_pto(

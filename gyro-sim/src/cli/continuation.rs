@@ -28,7 +28,7 @@ use super::CliError;
 use super::args::{HarmonicArgs, MAX_AMPLITUDE_DEG, Num, Pair, SpecArgs, choices, damping, num};
 use super::budget;
 use super::progress::CaseBar;
-use super::study::{PlotFile, ReportArgs, check_plot, emit, emit_json, sig, study_failed};
+use super::study::{PlotFile, ReportArgs, check_plot, emit, emit_json, sig, study_failed, to_json};
 use super::sweep_pto::linspace;
 use gyro_plot::studies::{self, Labels};
 
@@ -272,8 +272,18 @@ struct ContinuationJson<'a> {
     provenance: &'a gyro_engine::provenance::Provenance,
 }
 
-/// Runs the command.
-pub fn main(args: &ContinuationArgs) -> Result<(), CliError> {
+/// A continuation's flags checked, its model loaded and its starting state found: what
+/// the command and the Python package share.
+pub struct Prepared {
+    checked: Checked,
+    loaded: Loaded,
+    case: Case,
+    from_state: [f64; 2],
+}
+
+/// Checks every flag and the work, loads the model and finds the starting state (with
+/// `--from-largest-basin`, by a census).
+pub fn prepare(args: &ContinuationArgs) -> Result<Prepared, CliError> {
     let checked = check(args)?;
     check_plot(args.plot.as_deref(), &[])?;
     let (waves, amplitude_deg) = args.waves.build()?;
@@ -282,72 +292,114 @@ pub fn main(args: &ContinuationArgs) -> Result<(), CliError> {
         .as_ref()
         .map(|n| damping("--c-pto", n))
         .transpose()?;
-    let period = waves.period();
     let loaded = load(&args.spec)?;
     let case = Case {
         amplitude_deg,
-        period,
+        period: waves.period(),
         c_pto: c_pto.unwrap_or(loaded.default_c_pto),
     };
     let start = case.at(args.param, checked.from);
     let max = gyro_engine::integrate::Options::default().max_steps;
     let span = (args.transient_periods + args.subharmonic.unwrap_or(16)) as f64 * start.period;
     budget::run_span("--transient-periods", span, start.period, max)?;
-    let plot = PlotFile::claim(args.plot.as_deref())?;
     let from_state = match (checked.from_state, args.from_largest_basin) {
         (Some(s), _) => s,
         (None, true) => largest_basin(&loaded, &start, args)?,
         (None, false) => [0.0, 0.0],
     };
-    let settings = ContinuationSettings {
+    Ok(Prepared {
+        checked,
+        loaded,
+        case,
         from_state,
-        subharmonic: args.subharmonic,
-        transient_periods: args.transient_periods,
-        max_branches: args.max_branches,
-        ..ContinuationSettings::new(args.param, checked.from, checked.to)
-    };
-    let report =
-        continuation(&loaded.model, &loaded.jacobian, &case, &settings).map_err(|e| match e {
+    })
+}
+
+impl Prepared {
+    /// The continuation from the starting state.
+    pub fn run(&self, args: &ContinuationArgs) -> Result<ContinuationReport, CliError> {
+        let settings = ContinuationSettings {
+            from_state: self.from_state,
+            subharmonic: args.subharmonic,
+            transient_periods: args.transient_periods,
+            max_branches: args.max_branches,
+            ..ContinuationSettings::new(args.param, self.checked.from, self.checked.to)
+        };
+        let l = &self.loaded;
+        continuation(&l.model, &l.jacobian, &self.case, &settings).map_err(|e| match e {
             StudyError::Continuation(m) => CliError::Run(format!("continuation: {m}")),
             e => study_failed("continuation", e),
-        })?;
-    if let Some(plot) = plot {
-        let values = linspace(checked.from, checked.to, args.sweep_steps);
+        })
+    }
+
+    fn json<'a>(
+        &'a self,
+        args: &ContinuationArgs,
+        report: &'a ContinuationReport,
+    ) -> ContinuationJson<'a> {
+        ContinuationJson {
+            model: self.loaded.model.name(),
+            spec: &self.loaded.origin,
+            amplitude_deg: self.case.amplitude_deg,
+            period_s: self.case.period,
+            c_pto: self.case.c_pto,
+            from: self.checked.from,
+            to: self.checked.to,
+            from_state: self.from_state,
+            subharmonic: args.subharmonic,
+            transient_periods: args.transient_periods,
+            report,
+            provenance: &self.loaded.provenance,
+        }
+    }
+
+    /// The --plot: the branches over a brute-force sweep of steady states.
+    fn plot(
+        &self,
+        plot: PlotFile,
+        args: &ContinuationArgs,
+        report: &ContinuationReport,
+    ) -> Result<(), CliError> {
+        let (from, to) = (self.checked.from, self.checked.to);
+        let values = linspace(from, to, args.sweep_steps);
         let opts = RegimeOptions {
             transient_periods: args.transient_periods,
             lyapunov_periods: 0,
-            y0: from_state,
+            y0: self.from_state,
             ..RegimeOptions::default()
         };
         let bar = CaseBar::new(args.report.quiet, 1, "continuation --plot sweep");
-        let sweep = studies::continuation::sweep(&loaded.model, &case, args.param, &values, &opts);
+        let model = &self.loaded.model;
+        let sweep = studies::continuation::sweep(model, &self.case, args.param, &values, &opts);
         bar.finish();
         let sweep = sweep.map_err(|e| study_failed("continuation --plot", e))?;
-        let range = (checked.from, checked.to);
-        let data = studies::continuation::compute(args.param, &report, sweep, range);
-        let labels = plot_labels(args, &case, &checked, &report);
+        let data = studies::continuation::compute(args.param, report, sweep, (from, to));
+        let labels = plot_labels(args, &self.case, &self.checked, report);
         plot.write(args.report.notes(), |p| {
             studies::continuation::render(p, &data, &labels)
-        })?;
+        })
+    }
+}
+
+/// What `gyro-sim continuation --json` prints for `args`, without writing anything.
+pub fn json(args: &ContinuationArgs) -> Result<String, CliError> {
+    let prepared = prepare(args)?;
+    let report = prepared.run(args)?;
+    to_json("continuation", &prepared.json(args, &report))
+}
+
+/// Runs the command.
+pub fn main(args: &ContinuationArgs) -> Result<(), CliError> {
+    let prepared = prepare(args)?;
+    let plot = PlotFile::claim(args.plot.as_deref())?;
+    let report = prepared.run(args)?;
+    if let Some(plot) = plot {
+        prepared.plot(plot, args, &report)?;
     }
     if args.report.json {
-        let out = ContinuationJson {
-            model: loaded.model.name(),
-            spec: &loaded.origin,
-            amplitude_deg,
-            period_s: period,
-            c_pto: case.c_pto,
-            from: checked.from,
-            to: checked.to,
-            from_state,
-            subharmonic: args.subharmonic,
-            transient_periods: args.transient_periods,
-            report: &report,
-            provenance: &loaded.provenance,
-        };
-        return emit_json("continuation", &out);
+        return emit_json("continuation", &prepared.json(args, &report));
     }
-    emit(&human(args, &case, &checked, &report).join("\n"))
+    emit(&human(args, &prepared.case, &prepared.checked, &report).join("\n"))
 }
 
 /// The initial state of the periodic attractor with the largest basin at the start.
