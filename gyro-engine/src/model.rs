@@ -105,6 +105,20 @@ pub trait Dynamics<const N: usize> {
         motion: &PlatformMotion,
         loads: &Loads<'_>,
     ) -> [f64; 3];
+
+    /// `[T, V, h]` (J) at (q, q̇): the kinetic and potential energy and the Jacobi
+    /// integral `h = Σ q̇ ∂L/∂q̇ − L`, for energy accounting (docs/hydro.md §6). `None`
+    /// for a model without them: the reduced models (whose motion conserves other
+    /// quantities) and the hand-written twin.
+    fn energies(
+        &self,
+        _q: &[f64; N],
+        _q_dot: &[f64; N],
+        _motion: &PlatformMotion,
+        _loads: &Loads<'_>,
+    ) -> Option<[f64; 3]> {
+        None
+    }
 }
 
 /// The Jacobian of a multi-body model's accelerations with respect to its state: with

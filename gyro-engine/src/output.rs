@@ -837,6 +837,94 @@ pub struct Summary {
     /// put on the platform over the output grid, [roll, pitch, yaw] axes, N m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_reaction_nm: Option<[f64; 3]>,
+    /// For a hull with BEM data: where the waves' work went (docs/hydro.md §6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergySummary>,
+}
+
+/// The energy balance of a hull run ([`crate::hull::energy`]): the excitation's work =
+/// radiated + hull damping + Σ PTO + Σ friction + Δh + residual, J.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EnergySummary {
+    /// The span integrated, s.
+    pub duration_s: f64,
+    /// The wave excitation's work on the hull's free rotations.
+    pub excitation_j: f64,
+    /// Its mean over the run (the wave power the hull takes in), W.
+    pub excitation_mean_w: f64,
+    /// Radiated by the hull's motion.
+    pub radiated_j: f64,
+    /// The hull's viscous damping beyond radiation.
+    pub hull_damping_j: f64,
+    /// The PTOs' total.
+    pub pto_j: f64,
+    /// The joints' friction, total.
+    pub friction_j: f64,
+    /// Per joint with a PTO (per unit), in coordinate order.
+    pub joints: Vec<JointEnergy>,
+    /// The spin motors' work (ΔE − Δh): what holding the spins constant took.
+    pub spin_motor_j: f64,
+    /// Its mean over the run, W.
+    pub spin_motor_mean_w: f64,
+    /// ΔE = Δ(T + V).
+    pub mechanical_change_j: f64,
+    /// Δh, the Jacobi integral's change.
+    pub jacobi_change_j: f64,
+    /// What the balance leaves: the integration's and the quadrature's error.
+    pub residual_j: f64,
+    /// `residual_j / |excitation_j|`.
+    pub relative_residual: f64,
+}
+
+/// One joint's part of the balance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointEnergy {
+    /// The joint's name.
+    pub name: String,
+    /// Absorbed by its PTO, J.
+    pub pto_j: f64,
+    /// The PTO's mean power, W.
+    pub pto_mean_w: f64,
+    /// Lost to its friction, J.
+    pub friction_j: f64,
+}
+
+impl EnergySummary {
+    /// The summary of `a`, the joints named by `names` (coordinate order).
+    pub fn new(a: &crate::hull::energy::EnergyAccount, names: &[String]) -> EnergySummary {
+        let per_s = |e: f64| {
+            if a.duration_s > 0.0 {
+                e / a.duration_s
+            } else {
+                0.0
+            }
+        };
+        EnergySummary {
+            duration_s: a.duration_s,
+            excitation_j: a.excitation_j,
+            excitation_mean_w: per_s(a.excitation_j),
+            radiated_j: a.radiated_j,
+            hull_damping_j: a.hull_damping_j,
+            pto_j: a.pto_j.iter().sum(),
+            friction_j: a.friction_j.iter().sum(),
+            joints: names
+                .iter()
+                .zip(a.pto_j.iter().zip(&a.friction_j))
+                .map(|(name, (&pto_j, &friction_j))| JointEnergy {
+                    name: name.clone(),
+                    pto_j,
+                    pto_mean_w: per_s(pto_j),
+                    friction_j,
+                })
+                .collect(),
+            spin_motor_j: a.spin_motor_j,
+            spin_motor_mean_w: per_s(a.spin_motor_j),
+            mechanical_change_j: a.mechanical_change_j,
+            jacobi_change_j: a.jacobi_change_j,
+            residual_j: a.residual_j,
+            relative_residual: a.relative_residual(),
+        }
+    }
 }
 
 /// One coordinate of a multi-body run.

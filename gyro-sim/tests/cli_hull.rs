@@ -214,3 +214,80 @@ fn heading_splits_a_prescribed_slope_into_roll_and_pitch() {
     let o = run(&["simulate", "--heading", "30", "--hs", "2"]);
     usage(&o, &["--hs", "BEM data"]);
 }
+
+/// The energy balance of `simulate --json` on a hull (docs/hydro.md §6; issue 14: "the
+/// energy balance … closes to 1 %"): in a spread JONSWAP sea, the excitation's work is
+/// what went into radiation, the PTOs, friction and Δh, to 1 % (measured: 2e-10), and each
+/// joint's PTO energy is the one its power meter integrated by another quadrature.
+#[test]
+fn the_json_energy_balance_closes() {
+    let o = run(&[
+        "simulate",
+        "--spec",
+        &iswec(),
+        "--waves",
+        "jonswap",
+        "--hs",
+        "2",
+        "--tp",
+        "7",
+        "--spreading",
+        "10",
+        "--heading",
+        "20",
+        "--duration",
+        "300",
+        "--c-pto",
+        "4750",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let e = &v["energy"];
+    let f = |k: &str| {
+        e[k].as_f64()
+            .unwrap_or_else(|| panic!("energy.{k} missing: {e}"))
+    };
+    let exc = f("excitation_j");
+    assert!(exc > 0.0 && f("radiated_j") > 0.0 && f("pto_j") > 0.0 && f("friction_j") > 0.0);
+    assert_eq!(f("duration_s"), 300.0);
+    assert!((f("excitation_mean_w") - exc / 300.0).abs() < 1e-9 * exc);
+    for k in [
+        "hull_damping_j",
+        "spin_motor_j",
+        "spin_motor_mean_w",
+        "mechanical_change_j",
+        "jacobi_change_j",
+    ] {
+        assert!(f(k).is_finite(), "{k}");
+    }
+    assert!(f("residual_j").abs() <= 0.01 * exc, "{e}");
+    assert!((f("relative_residual") - f("residual_j") / exc).abs() < 1e-12);
+    let joints = e["joints"].as_array().unwrap();
+    let names: Vec<&str> = joints.iter().map(|j| j["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["gimbal_a", "gimbal_b"]);
+    let coordinates = v["coordinates"].as_array().unwrap();
+    for j in joints {
+        let c = coordinates.iter().find(|c| c["name"] == j["name"]).unwrap();
+        let metered = c["pto"]["energy_j"].as_f64().unwrap();
+        let pto = j["pto_j"].as_f64().unwrap();
+        assert!(
+            (pto - metered).abs() <= 1e-5 * metered,
+            "{pto} against {metered}"
+        );
+        // Friction and PTO both damp q̇: their ratio is c_f / c_PTO = 2000 / 4750.
+        let ratio = j["friction_j"].as_f64().unwrap() / pto;
+        assert!((ratio - 2000.0 / 4750.0).abs() < 1e-9, "{ratio}");
+    }
+    let total: f64 = joints.iter().map(|j| j["pto_j"].as_f64().unwrap()).sum();
+    assert!((total - f("pto_j")).abs() < 1e-9 * total);
+}
+
+#[test]
+fn prescribed_runs_have_no_energy_balance() {
+    let o = run(&["simulate", "--duration", "5", "--json", "-q"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert!(v.get("energy").is_none(), "{v}");
+}

@@ -6,6 +6,10 @@
 //! the kinetic energy is what the generalized forces change,
 //! dh/dt = Σ_r (M_exc,r − C_r x_r) q̇_r − Σ_j (c_PTO + c_f) q̇_j², the yaw held at 0 doing
 //! no work).
+//!
+//! The balance is the engine's (`gyro_engine::hull::energy`, what `gyro-sim simulate
+//! --json` reports); this test checks that it closes, and that the generated h agrees
+//! with the one derived here from the symbolic T and V.
 
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -15,9 +19,10 @@ use codegen::mechanics::Flavour;
 use codegen::mechanics::tree::{TreeKinematics, TreeSystem, kinetic_energy, potential_energy};
 use gyro_engine::generated::iswec_like;
 use gyro_engine::hull::HullHydro;
-use gyro_engine::hull::run::{HullRhs, HullRunConfig, run_hull};
+use gyro_engine::hull::energy::{EnergyMeter, Losses};
+use gyro_engine::hull::run::{HullRunConfig, run_hull};
 use gyro_engine::hull::waves::{Sea, WaveField};
-use gyro_engine::integrate::GridSampler;
+use gyro_engine::integrate::Step;
 use gyro_engine::pto::PtoLaw;
 use gyro_engine::simulate::Integrator;
 use model_spec::Spec;
@@ -74,28 +79,6 @@ impl Jacobi {
     }
 }
 
-/// The powers at one instant: excitation, radiation, PTO, friction (W).
-fn powers(
-    rhs: &HullRhs<'_, iswec_like::Model, N>,
-    waves: &WaveField,
-    c: f64,
-    c_f: f64,
-    t: f64,
-    y: &[f64; P],
-) -> [f64; 4] {
-    let mut dx = [0.0; P];
-    let (_, net, _) = rhs.evaluate(t, y, &mut dx);
-    let mut exc = [0.0; 2];
-    waves.at(t, &mut exc);
-    let (mut p_exc, mut p_rad) = (0.0, 0.0);
-    for r in 0..2 {
-        p_exc += exc[r] * y[N + r];
-        p_rad += (exc[r] - net[r]) * y[N + r];
-    }
-    let joints = y[N + 2].powi(2) + y[N + 3].powi(2);
-    [p_exc, p_rad, c * joints, c_f * joints]
-}
-
 #[test]
 fn the_energy_of_a_1000_s_run_balances() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs/iswec-like.toml");
@@ -104,60 +87,52 @@ fn the_energy_of_a_1000_s_run_balances() {
     let model = iswec_like::Model::new(&iswec_like::Params::from_spec(&spec));
     let sea = Sea::regular(0.8, 5.0, 0.0);
     let waves = WaveField::new(&sea, &hydro).unwrap();
-    let (c, c_f) = (4750.0, spec.joint[0].friction);
     let duration = 1000.0;
     let cfg = HullRunConfig {
         t0: 0.0,
         t_end: duration,
         y0: vec![0.0; 2 * N],
-        pto: vec![PtoLaw::Constant(c); 2],
+        pto: vec![PtoLaw::Constant(4750.0); 2],
         locked: vec![],
         integrator: Integrator::dop853(1e-10, 1e-10),
     };
-    let rhs = HullRhs::<iswec_like::Model, N> {
-        model: &model,
-        hydro: &hydro,
-        waves: &waves,
-        pto: &cfg.pto,
-        locked: &cfg.locked,
-    };
-    // Simpson's rule on a 0.005 s grid (the powers oscillate at 5 s and its harmonics).
-    let dt = 0.005;
-    let mut samples: Vec<[f64; 4]> = Vec::new();
+    let mut meter = EnergyMeter::<_, N, P>::new(&model, &hydro, &waves, &cfg, Losses::of(&spec));
     let mut last = [0.0; P];
-    let mut grid = GridSampler::new(dt, |t, y: [f64; P]| {
-        samples.push(powers(&rhs, &waves, c, c_f, t, &y));
-        last = y;
+    let mut end = |step: &Step<'_, P>| {
+        last = step.y_new;
         ControlFlow::Continue(())
-    });
-    run_hull::<_, _, N, P>(&model, &hydro, &waves, &cfg, &mut grid).unwrap();
-    assert_eq!(
-        samples.len() % 2,
-        1,
-        "Simpson needs an even number of intervals"
+    };
+    run_hull::<_, _, N, P>(&model, &hydro, &waves, &cfg, &mut (&mut meter, &mut end)).unwrap();
+    let a = meter.account().unwrap();
+    let (pto, fric) = (
+        a.pto_j.iter().sum::<f64>(),
+        a.friction_j.iter().sum::<f64>(),
     );
-    let mut w = [0.0; 4];
-    for (k, s) in samples.iter().enumerate() {
-        let weight = if k == 0 || k == samples.len() - 1 {
-            1.0
-        } else if k % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        for (wi, si) in w.iter_mut().zip(s) {
-            *wi += weight * si * dt / 3.0;
-        }
-    }
-    let mut h = Jacobi::new(&spec);
-    let dh = h.at(&last[..2 * N]) - h.at(&[0.0; 2 * N]);
-    let [exc, rad, pto, fric] = w;
-    let residual = exc - rad - pto - fric - dh;
     println!(
-        "1,000 s: excitation {exc:.6e} J, radiated {rad:.6e} J, PTO {pto:.6e} J, friction {fric:.6e} J, Δh {dh:.6e} J, residual {residual:.3e} J ({:.2e} of the excitation's work); mean PTO power {:.1} W",
-        residual / exc,
+        "1,000 s: excitation {:.6e} J, radiated {:.6e} J, PTO {pto:.6e} J ({:.6e} + {:.6e}), friction {fric:.6e} J, Δh {:.6e} J, spin motors {:.6e} J, ΔE {:.6e} J, residual {:.3e} J ({:.2e} of the excitation's work); mean PTO power {:.1} W",
+        a.excitation_j,
+        a.radiated_j,
+        a.pto_j[0],
+        a.pto_j[1],
+        a.jacobi_change_j,
+        a.spin_motor_j,
+        a.mechanical_change_j,
+        a.residual_j,
+        a.relative_residual(),
         pto / duration
     );
-    assert!(exc > 0.0 && rad > 0.0 && pto > 0.0);
-    assert!((residual / exc).abs() < 0.01, "{residual} of {exc}");
+    assert!(a.excitation_j > 0.0 && a.radiated_j > 0.0 && pto > 0.0 && fric > 0.0);
+    assert_eq!(
+        a.hull_damping_j, 0.0,
+        "iswec-like has no viscous hull damping"
+    );
+    assert!(a.relative_residual().abs() < 0.01, "{a:?}");
+    // The generated h against the derivation's own, evaluated symbolically at the end.
+    let mut h = Jacobi::new(&spec);
+    let dh = h.at(&last[..2 * N]) - h.at(&[0.0; 2 * N]);
+    assert!(
+        (dh - a.jacobi_change_j).abs() <= 1e-9 * a.excitation_j,
+        "generated Δh {} against the derivation's {dh}",
+        a.jacobi_change_j
+    );
 }

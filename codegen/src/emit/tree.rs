@@ -2,12 +2,12 @@
 //! coordinates, `Params`, and the models behind the engine's traits: `Model`, the full
 //! one, implementing `Dynamics<N>` and `TreeJacobian<N>`, `LinearModel` and
 //! `MathieuModel`), `full.rs` (M and F sharing one CSE, an unrolled LDLᵀ solve, the
-//! reaction moment), `jacobian.rs`, `linear.rs` and `mathieu.rs` ([`super::tree_models`]);
-//! each specialised and parametric.
+//! reaction moment), `jacobian.rs`, `linear.rs`, `mathieu.rs` and `energy.rs`
+//! ([`super::tree_models`]); each specialised and parametric.
 
 use super::expr::{emit_body, float_literal, ident};
 use super::program::{bound_roots, statements, value};
-use super::tree_models::{jacobian_file, linear_file, mathieu_file, module_models};
+use super::tree_models::{energy_file, jacobian_file, linear_file, mathieu_file, module_models};
 use super::{GeneratedFile, SpecSource, finish_file, source_tokens};
 use crate::expr::{ExprId, OpCount};
 use crate::mechanics::Flavour;
@@ -33,6 +33,7 @@ pub fn generate_tree(
         file("jacobian.rs", jacobian_file(&models)),
         file("linear.rs", linear_file(&models)),
         file("mathieu.rs", mathieu_file(&models)),
+        file("energy.rs", energy_file(&models)),
     ];
     Ok((files, models))
 }
@@ -70,6 +71,7 @@ fn module_file(spec: &Spec, models: &TreeModels) -> TokenStream {
     let models = module_models();
     quote! {
         #![doc = #doc]
+        pub mod energy;
         pub mod full;
         pub mod jacobian;
         pub mod linear;
@@ -127,8 +129,8 @@ fn module_doc(spec: &Spec, models: &TreeModels) -> String {
          the platform. Cost per evaluation of q̈: {} specialised, {} parametric (+ {} once\n \
          per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` ({} + {} specialised),\n \
          `linear` and `mathieu` the truncations of q̈ about rest (§8.6; {} and {}\n \
-         specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]\n \
-         and [`MathieuModel`] run them.",
+         specialised), `linear` also as a state-space system, `energy` T, V and the Jacobi\n \
+         integral ({}). [`Model`], [`LinearModel`] and [`MathieuModel`] run them.",
         spec.model.name,
         spec.joint.len(),
         names.len(),
@@ -140,6 +142,7 @@ fn module_doc(spec: &Spec, models: &TreeModels) -> String {
         s.jacobian.ops_solve,
         s.reduced.linear.ops,
         s.reduced.mathieu.ops,
+        s.energy.ops,
     )
 }
 

@@ -1,5 +1,5 @@
-//! Emission of a tree's Jacobian, linear and Mathieu models (`jacobian.rs`, `linear.rs`,
-//! `mathieu.rs`), and of the model types of its `mod.rs`.
+//! Emission of a tree's Jacobian, linear and Mathieu models and energies (`jacobian.rs`,
+//! `linear.rs`, `mathieu.rs`, `energy.rs`), and of the model types of its `mod.rs`.
 
 use super::expr::emit_body;
 use super::program::{bound_roots, statements, value};
@@ -95,6 +95,57 @@ fn jacobian_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
             #(#stmts)*
             #(#solve)*
             (#dq, #dqd)
+        }
+    }
+}
+
+pub(super) fn energy_file(models: &TreeModels) -> TokenStream {
+    let spec_fn = energy_fn(&models.specialised, Flavour::Specialised);
+    let param_fn = energy_fn(&models.parametric, Flavour::Parametric);
+    let e = &models.parametric.energy;
+    let ty = constants_type(&models.parametric.system, &e.hoisted.constants, e.ops_once);
+    quote! {
+        //! The energies of the full model, for energy accounting: the kinetic energy T
+        //! (the hull's infinite-frequency added inertia included), the potential energy
+        //! V (gravity, the hull's hydrostatic restoring) and the Jacobi integral
+        //! `h = Σ q̇ ∂L/∂q̇ − L`, which the non-conservative generalized forces alone
+        //! change when the spin is held by a motor; `T + V − h` changes by the spin
+        //! motors' work.
+        use super::Params;
+        use crate::model::PlatformMotion;
+        #ty
+        #spec_fn
+        #param_fn
+    }
+}
+
+/// `energies` of one flavour: `[T, V, h]`.
+fn energy_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
+    let sys = &d.system;
+    let e = &d.energy;
+    let constants = match flavour {
+        Flavour::Specialised => &[][..],
+        Flavour::Parametric => &e.hoisted.constants[..],
+    };
+    let r = Reading::new(sys, &e.hoisted.roots, constants, flavour, false);
+    let body = emit_body(&sys.pool, r.roots, &r.read);
+    let (stmts, outs) = (body.statements, body.roots);
+    let used = sys.pool.free_symbols(r.roots);
+    let args = arguments(sys, &used, false);
+    let k = r.constants_argument(&sys.pool, r.roots);
+    let name = r.name("energies");
+    let doc = format!(
+        " `[T, V, h]` (J): the kinetic and potential energy and the Jacobi integral at\n \
+         (q, q̇), {}. Cost per call: {}.",
+        flavour_words(flavour),
+        e.ops
+    );
+    quote! {
+        #[doc = #doc]
+        #[allow(clippy::too_many_arguments)]
+        pub fn #name(#k #args) -> [f64; 3] {
+            #(#stmts)*
+            [#(#outs),*]
         }
     }
 }
@@ -331,6 +382,7 @@ fn full_model() -> TokenStream {
         pub struct Model {
             constants: Option<Box<full::Constants>>,
             jacobian: Option<Box<jacobian::Constants>>,
+            energy: Option<Box<energy::Constants>>,
         }
 
         impl Model {
@@ -340,6 +392,7 @@ fn full_model() -> TokenStream {
                 Model {
                     constants: parametric.then(|| Box::new(full::Constants::new(params))),
                     jacobian: parametric.then(|| Box::new(jacobian::Constants::new(params))),
+                    energy: parametric.then(|| Box::new(energy::Constants::new(params))),
                 }
             }
         }
@@ -383,6 +436,19 @@ fn full_model() -> TokenStream {
                     None => full::reaction(q, q_dot, q_ddot, motion, loads.c_pto, loads.wave, loads.locked),
                     Some(k) => full::reaction_parametric(k, q, q_dot, q_ddot, motion, loads.c_pto, loads.wave, loads.locked),
                 }
+            }
+
+            fn energies(
+                &self,
+                q: &[f64; N],
+                q_dot: &[f64; N],
+                motion: &crate::model::PlatformMotion,
+                loads: &crate::model::Loads<'_>,
+            ) -> Option<[f64; 3]> {
+                Some(match &self.energy {
+                    None => energy::energies(q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
+                    Some(k) => energy::energies_parametric(k, q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
+                })
             }
         }
 

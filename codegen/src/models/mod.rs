@@ -3,6 +3,7 @@
 
 pub mod ldlt;
 pub mod tree;
+pub mod tree_energy;
 pub mod tree_jacobian;
 pub mod tree_reduced;
 

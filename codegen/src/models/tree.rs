@@ -1,10 +1,11 @@
 //! The models of a tree of joints in both flavours, ready for emission: the full model
 //! `M(q) q̈ = F(q, q̇, t)` with the reaction moment on the platform, its Jacobian
 //! ([`super::tree_jacobian`]), and the linear and Mathieu models
-//! ([`super::tree_reduced`]).
+//! ([`super::tree_reduced`]), and its energies ([`super::tree_energy`]).
 
 use super::DeriveError;
 use super::ldlt::{self, Program, Value};
+use super::tree_energy::{TreeEnergy, energies};
 use super::tree_jacobian::{TreeJacobian, jacobian};
 use super::tree_reduced::{ReducedModels, reduced_models};
 use crate::expr::{ExprId, Hoisted, OpCount, Pool, SymbolId};
@@ -42,6 +43,8 @@ pub struct TreeDerivation {
     pub jacobian: TreeJacobian,
     /// The linear model (with its state matrices) and the Mathieu model.
     pub reduced: ReducedModels,
+    /// T, V and the Jacobi integral h, for energy accounting.
+    pub energy: TreeEnergy,
     /// Wall time of the full model, and of the Jacobian and reduced models after it.
     pub time: Duration,
     pub models_time: Duration,
@@ -168,6 +171,7 @@ pub fn derive_tree_flavour(spec: &Spec, flavour: Flavour) -> Result<TreeDerivati
     let time = start.elapsed();
     let jacobian = jacobian(&mut sys, &equations)?;
     let reduced = reduced_models(&mut sys, &equations)?;
+    let energy = energies(&mut sys, &kinematics)?;
     Ok(TreeDerivation {
         system: sys,
         kinematics,
@@ -181,6 +185,7 @@ pub fn derive_tree_flavour(spec: &Spec, flavour: Flavour) -> Result<TreeDerivati
         ops_once,
         jacobian,
         reduced,
+        energy,
         time,
         models_time: start.elapsed() - time,
     })

@@ -535,6 +535,7 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
         provenance: plan.provenance.clone(),
         coordinates: None,
         max_reaction_nm: None,
+        energy: None,
     }
 }
 

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gyro_engine::hull::HullHydro;
+use gyro_engine::hull::energy::{EnergyAccount, EnergyMeter, Losses};
 use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
 
 /// The smaller state a hull run can take (2N + R ≤ 16: iswec-like's 8 + 8); runs that
@@ -20,7 +21,9 @@ const SMALL_STATES: usize = 16;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
-use gyro_engine::output::{CoordinateSummary, ExcitationSummary, FinalState, PtoSummary, Summary};
+use gyro_engine::output::{
+    CoordinateSummary, EnergySummary, ExcitationSummary, FinalState, PtoSummary, Summary,
+};
 use gyro_engine::provenance::Provenance;
 use gyro_engine::pto::{self, PtoLaw};
 use gyro_engine::simulate::tree::TreeRunError;
@@ -117,6 +120,7 @@ struct HullPlan {
     y0: Vec<f64>,
     pto: Vec<PtoLaw>,
     locked: Vec<f64>,
+    losses: Losses,
     integrator: Integrator,
     duration: f64,
     dt_out: f64,
@@ -200,6 +204,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, 
         y0,
         pto,
         locked: setup.locked,
+        losses: Losses::of(spec),
         integrator: c.integrator,
         duration: c.duration,
         dt_out: c.dt_out,
@@ -221,6 +226,7 @@ struct HullReport {
     csv_renamed: bool,
     stdout_closed: bool,
     columns: Option<Columns>,
+    energy: Option<EnergyAccount>,
     wall_time_s: f64,
 }
 
@@ -364,12 +370,13 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
             outputs.push(&s, &extra)
         })
     });
+    let mut energy = EnergyMeter::<D, N, P>::new(model, &p.hydro, &p.waves, &cfg, p.losses.clone());
     let result = run_hull::<D, _, N, P>(
         model,
         &p.hydro,
         &p.waves,
         &cfg,
-        &mut (&mut meters, &mut each_step, &mut grid),
+        &mut (&mut meters, &mut each_step, &mut grid, &mut energy),
     );
     progress.finish();
     let end = result.map_err(|e| match e {
@@ -398,6 +405,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         csv_renamed,
         stdout_closed,
         columns,
+        energy: energy.account(),
         wall_time_s: started.elapsed().as_secs_f64(),
     })
 }
@@ -503,6 +511,15 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
         provenance: Provenance::of_this_process(p.source.clone(), p.model.name(), r.flavour),
         coordinates: Some(coordinates),
         max_reaction_nm: None,
+        energy: r.energy.as_ref().map(|a| {
+            let names: Vec<String> = p
+                .coordinates
+                .iter()
+                .filter(|c| c.pto.is_some())
+                .map(|c| c.name.clone())
+                .collect();
+            EnergySummary::new(a, &names)
+        }),
     }
 }
 
@@ -565,5 +582,26 @@ fn human(p: &HullPlan, s: &Summary) -> String {
         short(s.mean_power_w),
         short(s.max_power_w)
     ));
+    if let Some(e) = &s.energy {
+        lines.push(energy_line(e));
+    }
     lines.join("\n")
+}
+
+/// The balance in one line, MJ: excitation = radiated + hull + PTO + friction + Δh +
+/// residual, and the spin motors' work.
+fn energy_line(e: &EnergySummary) -> String {
+    let mj = |x: f64| short(x / 1e6);
+    format!(
+        "  energy      excitation {} MJ = radiated {} + hull damping {} + PTO {} + friction {} + Δh {} + residual {} MJ ({:.1e} of the excitation); spin motors {} MJ",
+        mj(e.excitation_j),
+        mj(e.radiated_j),
+        mj(e.hull_damping_j),
+        mj(e.pto_j),
+        mj(e.friction_j),
+        mj(e.jacobi_change_j),
+        mj(e.residual_j),
+        e.relative_residual,
+        mj(e.spin_motor_j)
+    )
 }

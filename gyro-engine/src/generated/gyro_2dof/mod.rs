@@ -8,8 +8,9 @@
  the platform. Cost per evaluation of q̈: 167 ops (55 add, 108 mul, 0 div, 4 trig) specialised, 590 ops (234 add, 352 mul, 0 div, 4 trig) parametric (+ 148 ops (52 add, 96 mul, 0 div, 0 trig) once
  per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (310 ops (98 add, 208 mul, 0 div, 4 trig) + 13 ops (1 add, 10 mul, 2 div, 0 trig) specialised),
  `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 24 ops (12 add, 12 mul, 0 div, 0 trig) and 37 ops (18 add, 19 mul, 0 div, 0 trig)
- specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
- and [`MathieuModel`] run them.*/
+ specialised), `linear` also as a state-space system, `energy` T, V and the Jacobi
+ integral (95 ops (35 add, 56 mul, 0 div, 4 trig)). [`Model`], [`LinearModel`] and [`MathieuModel`] run them.*/
+pub mod energy;
 pub mod full;
 pub mod jacobian;
 pub mod linear;
@@ -208,6 +209,7 @@ impl Params {
 pub struct Model {
     constants: Option<Box<full::Constants>>,
     jacobian: Option<Box<jacobian::Constants>>,
+    energy: Option<Box<energy::Constants>>,
 }
 impl Model {
     /// The equations for `params`.
@@ -216,6 +218,7 @@ impl Model {
         Model {
             constants: parametric.then(|| Box::new(full::Constants::new(params))),
             jacobian: parametric.then(|| Box::new(jacobian::Constants::new(params))),
+            energy: parametric.then(|| Box::new(energy::Constants::new(params))),
         }
     }
 }
@@ -294,6 +297,39 @@ impl crate::model::Dynamics<N> for Model {
                 )
             }
         }
+    }
+    fn energies(
+        &self,
+        q: &[f64; N],
+        q_dot: &[f64; N],
+        motion: &crate::model::PlatformMotion,
+        loads: &crate::model::Loads<'_>,
+    ) -> Option<[f64; 3]> {
+        Some(
+            match &self.energy {
+                None => {
+                    energy::energies(
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+                Some(k) => {
+                    energy::energies_parametric(
+                        k,
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+            },
+        )
     }
 }
 impl crate::model::TreeJacobian<N> for Model {

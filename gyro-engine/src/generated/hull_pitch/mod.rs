@@ -8,8 +8,9 @@
  the platform. Cost per evaluation of q̈: 154 ops (51 add, 100 mul, 0 div, 3 trig) specialised, 522 ops (205 add, 314 mul, 0 div, 3 trig) parametric (+ 138 ops (53 add, 85 mul, 0 div, 0 trig) once
  per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (433 ops (132 add, 298 mul, 0 div, 3 trig) + 38 ops (12 add, 23 mul, 3 div, 0 trig) specialised),
  `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 18 ops (9 add, 9 mul, 0 div, 0 trig) and 41 ops (19 add, 22 mul, 0 div, 0 trig)
- specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
- and [`MathieuModel`] run them.*/
+ specialised), `linear` also as a state-space system, `energy` T, V and the Jacobi
+ integral (115 ops (41 add, 71 mul, 0 div, 3 trig)). [`Model`], [`LinearModel`] and [`MathieuModel`] run them.*/
+pub mod energy;
 pub mod full;
 pub mod jacobian;
 pub mod linear;
@@ -204,6 +205,7 @@ impl Params {
 pub struct Model {
     constants: Option<Box<full::Constants>>,
     jacobian: Option<Box<jacobian::Constants>>,
+    energy: Option<Box<energy::Constants>>,
 }
 impl Model {
     /// The equations for `params`.
@@ -212,6 +214,7 @@ impl Model {
         Model {
             constants: parametric.then(|| Box::new(full::Constants::new(params))),
             jacobian: parametric.then(|| Box::new(jacobian::Constants::new(params))),
+            energy: parametric.then(|| Box::new(energy::Constants::new(params))),
         }
     }
 }
@@ -290,6 +293,39 @@ impl crate::model::Dynamics<N> for Model {
                 )
             }
         }
+    }
+    fn energies(
+        &self,
+        q: &[f64; N],
+        q_dot: &[f64; N],
+        motion: &crate::model::PlatformMotion,
+        loads: &crate::model::Loads<'_>,
+    ) -> Option<[f64; 3]> {
+        Some(
+            match &self.energy {
+                None => {
+                    energy::energies(
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+                Some(k) => {
+                    energy::energies_parametric(
+                        k,
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+            },
+        )
     }
 }
 impl crate::model::TreeJacobian<N> for Model {

@@ -8,8 +8,9 @@
  the platform. Cost per evaluation of q̈: 480 ops (165 add, 311 mul, 0 div, 4 trig) specialised, 1126 ops (449 add, 673 mul, 0 div, 4 trig) parametric (+ 274 ops (103 add, 171 mul, 0 div, 0 trig) once
  per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (2105 ops (681 add, 1420 mul, 0 div, 4 trig) + 236 ops (91 add, 137 mul, 8 div, 0 trig) specialised),
  `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 34 ops (17 add, 17 mul, 0 div, 0 trig) and 72 ops (34 add, 38 mul, 0 div, 0 trig)
- specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
- and [`MathieuModel`] run them.*/
+ specialised), `linear` also as a state-space system, `energy` T, V and the Jacobi
+ integral (322 ops (122 add, 196 mul, 0 div, 4 trig)). [`Model`], [`LinearModel`] and [`MathieuModel`] run them.*/
+pub mod energy;
 pub mod full;
 pub mod jacobian;
 pub mod linear;
@@ -322,6 +323,7 @@ impl Params {
 pub struct Model {
     constants: Option<Box<full::Constants>>,
     jacobian: Option<Box<jacobian::Constants>>,
+    energy: Option<Box<energy::Constants>>,
 }
 impl Model {
     /// The equations for `params`.
@@ -330,6 +332,7 @@ impl Model {
         Model {
             constants: parametric.then(|| Box::new(full::Constants::new(params))),
             jacobian: parametric.then(|| Box::new(jacobian::Constants::new(params))),
+            energy: parametric.then(|| Box::new(energy::Constants::new(params))),
         }
     }
 }
@@ -408,6 +411,39 @@ impl crate::model::Dynamics<N> for Model {
                 )
             }
         }
+    }
+    fn energies(
+        &self,
+        q: &[f64; N],
+        q_dot: &[f64; N],
+        motion: &crate::model::PlatformMotion,
+        loads: &crate::model::Loads<'_>,
+    ) -> Option<[f64; 3]> {
+        Some(
+            match &self.energy {
+                None => {
+                    energy::energies(
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+                Some(k) => {
+                    energy::energies_parametric(
+                        k,
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+            },
+        )
     }
 }
 impl crate::model::TreeJacobian<N> for Model {

@@ -8,8 +8,9 @@
  the platform. Cost per evaluation of q̈: 121 ops (41 add, 76 mul, 0 div, 4 trig) specialised, 349 ops (129 add, 216 mul, 0 div, 4 trig) parametric (+ 228 ops (94 add, 134 mul, 0 div, 0 trig) once
  per parameter set). `jacobian` holds `∂q̈/∂q` and `∂q̈/∂q̇` (132 ops (43 add, 85 mul, 0 div, 4 trig) + 6 ops (0 add, 4 mul, 2 div, 0 trig) specialised),
  `linear` and `mathieu` the truncations of q̈ about rest (§8.6; 15 ops (8 add, 7 mul, 0 div, 0 trig) and 28 ops (14 add, 14 mul, 0 div, 0 trig)
- specialised), `linear` also as a state-space system. [`Model`], [`LinearModel`]
- and [`MathieuModel`] run them.*/
+ specialised), `linear` also as a state-space system, `energy` T, V and the Jacobi
+ integral (164 ops (68 add, 92 mul, 0 div, 4 trig)). [`Model`], [`LinearModel`] and [`MathieuModel`] run them.*/
+pub mod energy;
 pub mod full;
 pub mod jacobian;
 pub mod linear;
@@ -270,6 +271,7 @@ impl Params {
 pub struct Model {
     constants: Option<Box<full::Constants>>,
     jacobian: Option<Box<jacobian::Constants>>,
+    energy: Option<Box<energy::Constants>>,
 }
 impl Model {
     /// The equations for `params`.
@@ -278,6 +280,7 @@ impl Model {
         Model {
             constants: parametric.then(|| Box::new(full::Constants::new(params))),
             jacobian: parametric.then(|| Box::new(jacobian::Constants::new(params))),
+            energy: parametric.then(|| Box::new(energy::Constants::new(params))),
         }
     }
 }
@@ -356,6 +359,39 @@ impl crate::model::Dynamics<N> for Model {
                 )
             }
         }
+    }
+    fn energies(
+        &self,
+        q: &[f64; N],
+        q_dot: &[f64; N],
+        motion: &crate::model::PlatformMotion,
+        loads: &crate::model::Loads<'_>,
+    ) -> Option<[f64; 3]> {
+        Some(
+            match &self.energy {
+                None => {
+                    energy::energies(
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+                Some(k) => {
+                    energy::energies_parametric(
+                        k,
+                        q,
+                        q_dot,
+                        motion,
+                        loads.c_pto,
+                        loads.wave,
+                        loads.locked,
+                    )
+                }
+            },
+        )
     }
 }
 impl crate::model::TreeJacobian<N> for Model {
