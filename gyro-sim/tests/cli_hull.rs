@@ -217,7 +217,7 @@ fn heading_splits_a_prescribed_slope_into_roll_and_pitch() {
 
 /// The energy balance of `simulate --json` on a hull (docs/hydro.md §6; issue 14: "the
 /// energy balance … closes to 1 %"): in a spread JONSWAP sea, the excitation's work is
-/// what went into radiation, the PTOs, friction and Δh, to 1 % (measured: 2e-10), and each
+/// what went into radiation, the PTOs, friction and Δh, to 1 % (measured: 1e-9 over 600 s), and each
 /// joint's PTO energy is the one its power meter integrated by another quadrature.
 #[test]
 fn the_json_energy_balance_closes() {

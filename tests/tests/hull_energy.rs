@@ -19,7 +19,7 @@ use codegen::mechanics::Flavour;
 use codegen::mechanics::tree::{TreeKinematics, TreeSystem, kinetic_energy, potential_energy};
 use gyro_engine::generated::iswec_like;
 use gyro_engine::hull::HullHydro;
-use gyro_engine::hull::energy::{EnergyMeter, Losses};
+use gyro_engine::hull::energy::{BalanceMeter, Losses};
 use gyro_engine::hull::run::{HullRunConfig, run_hull};
 use gyro_engine::hull::waves::{Sea, WaveField};
 use gyro_engine::integrate::Step;
@@ -96,7 +96,7 @@ fn the_energy_of_a_1000_s_run_balances() {
         locked: vec![],
         integrator: Integrator::dop853(1e-10, 1e-10),
     };
-    let mut meter = EnergyMeter::<_, N, P>::new(&model, &hydro, &waves, &cfg, Losses::of(&spec));
+    let mut meter = BalanceMeter::<_, N, P>::new(&model, &hydro, &waves, &cfg, Losses::of(&spec));
     let mut last = [0.0; P];
     let mut end = |step: &Step<'_, P>| {
         last = step.y_new;

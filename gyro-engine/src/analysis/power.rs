@@ -33,12 +33,16 @@ const GL_W: [f64; 4] = [
 
 /// 8-point Gauss–Legendre quadrature of `f` over `[a, b]`.
 pub(crate) fn gauss_legendre_8(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+    gauss_legendre_8_nodes(a, b).map(|(t, w)| w * f(t)).sum()
+}
+
+/// The nodes of [`gauss_legendre_8`] on `[a, b]` with their weights (which sum to
+/// b − a), for integrating several integrands at once.
+pub(crate) fn gauss_legendre_8_nodes(a: f64, b: f64) -> impl Iterator<Item = (f64, f64)> {
     let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
-    let mut sum = 0.0;
-    for (x, w) in GL_X.iter().zip(GL_W) {
-        sum += w * (f(m - r * x) + f(m + r * x));
-    }
-    r * sum
+    GL_X.iter()
+        .zip(GL_W)
+        .flat_map(move |(x, w)| [(m - r * x, r * w), (m + r * x, r * w)])
 }
 
 /// The energy `∫ₐᵇ c_PTO(t) ε̇(t)² dt` (J) for a precession rate given as a function of

@@ -18,10 +18,10 @@
 //! the integration's and the quadrature's error, computed from the state alone (h at
 //! the ends) against the powers along the run.
 //!
-//! The powers are integrated on each accepted step by 4-point Gauss–Legendre quadrature
-//! on the integrator's dense output (exact to degree 7 in the step, the order of
-//! DOP853's interpolant); the dense output costs three right-hand-side evaluations per
-//! step, the powers none (no accelerations are needed).
+//! The powers are integrated on each accepted step by the crate's 8-point
+//! Gauss–Legendre quadrature on the integrator's dense output; the dense output costs
+//! three right-hand-side evaluations per step, the powers none (no accelerations are
+//! needed).
 
 use std::ops::ControlFlow;
 
@@ -30,18 +30,11 @@ use model_spec::{CoordinateKind, Spec};
 use super::HullHydro;
 use super::run::HullRunConfig;
 use super::waves::WaveField;
+use crate::analysis::power::gauss_legendre_8_nodes;
 use crate::integrate::{Observer, Step};
 use crate::model::{Dynamics, Loads, PlatformMotion};
 use crate::pto::PtoLaw;
 use crate::simulate::tree::MAX_LOADS;
-
-/// Gauss–Legendre nodes on [0, 1] and their weights (4 points).
-const GAUSS: [(f64, f64); 4] = [
-    (0.069_431_844_202_973_71, 0.173_927_422_568_726_93),
-    (0.330_009_478_207_571_87, 0.326_072_577_431_273_07),
-    (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
-    (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
-];
 
 /// Where a run's energy went, J (module doc).
 #[derive(Clone, Debug, PartialEq)]
@@ -117,7 +110,7 @@ impl Losses {
 
 /// An [`Observer`] of a hull run (state of P numbers, N coordinates: the free rotations,
 /// then the joints) that accumulates the works of the balance; it never stops the run.
-pub struct EnergyMeter<'a, D: ?Sized, const N: usize, const P: usize> {
+pub struct BalanceMeter<'a, D: ?Sized, const N: usize, const P: usize> {
     model: &'a D,
     hydro: &'a HullHydro,
     waves: &'a WaveField,
@@ -139,7 +132,7 @@ struct Works {
     friction: Vec<f64>,
 }
 
-impl<'a, D: Dynamics<N> + ?Sized, const N: usize, const P: usize> EnergyMeter<'a, D, N, P> {
+impl<'a, D: Dynamics<N> + ?Sized, const N: usize, const P: usize> BalanceMeter<'a, D, N, P> {
     /// A meter for the run `cfg` of `model` on `hydro` in `waves`, with `losses`.
     ///
     /// # Panics
@@ -249,36 +242,18 @@ impl<'a, D: Dynamics<N> + ?Sized, const N: usize, const P: usize> EnergyMeter<'a
 }
 
 impl<D: Dynamics<N> + ?Sized, const N: usize, const P: usize> Observer<P>
-    for EnergyMeter<'_, D, N, P>
+    for BalanceMeter<'_, D, N, P>
 {
     fn begin(&mut self, t0: f64, y0: &[f64; P], _t_end: f64) {
         self.start = Some((t0, *y0));
     }
 
     fn observe(&mut self, step: &Step<'_, P>) -> ControlFlow<()> {
-        let h = step.t_new - step.t_old;
-        for (s, w) in GAUSS {
-            let t = step.t_old + s * h;
+        for (t, w) in gauss_legendre_8_nodes(step.t_old, step.t_new) {
             let y = step.dense(t);
-            self.add_powers(t, &y, w * h);
+            self.add_powers(t, &y, w);
         }
         self.end = Some((step.t_new, step.y_new));
         ControlFlow::Continue(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::GAUSS;
-
-    /// The rule integrates t⁷ on [0, 1] exactly (1/8) and its weights sum to 1.
-    #[test]
-    fn the_gauss_rule_is_exact_to_degree_seven() {
-        let sum: f64 = GAUSS.iter().map(|(_, w)| w).sum();
-        assert!((sum - 1.0).abs() < 1e-15);
-        let i7: f64 = GAUSS.iter().map(|(s, w)| w * s.powi(7)).sum();
-        assert!((i7 - 0.125).abs() < 1e-15, "{i7}");
-        let i8: f64 = GAUSS.iter().map(|(s, w)| w * s.powi(8)).sum();
-        assert!((i8 - 1.0 / 9.0).abs() > 1e-6, "degree 8 is not exact: {i8}");
     }
 }

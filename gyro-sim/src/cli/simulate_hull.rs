@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use gyro_engine::hull::HullHydro;
-use gyro_engine::hull::energy::{EnergyAccount, EnergyMeter, Losses};
+use gyro_engine::hull::energy::{BalanceMeter, EnergyAccount, Losses};
 use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
 
 /// The smaller state a hull run can take (2N + R ≤ 16: iswec-like's 8 + 8); runs that
@@ -370,7 +370,8 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
             outputs.push(&s, &extra)
         })
     });
-    let mut energy = EnergyMeter::<D, N, P>::new(model, &p.hydro, &p.waves, &cfg, p.losses.clone());
+    let mut energy =
+        BalanceMeter::<D, N, P>::new(model, &p.hydro, &p.waves, &cfg, p.losses.clone());
     let result = run_hull::<D, _, N, P>(
         model,
         &p.hydro,
