@@ -1,7 +1,8 @@
 //! The paper's studies, as library functions that the commands and the figures share:
 //! the steady regime of one harmonic case ([`regime`]), PTO damping sweeps with fixed
 //! values or a slow ramp ([`sweep`]), responses to chirps ([`chirp_map`]) and the map of
-//! the best mean power over periods and amplitudes ([`power_map`]); and beyond the paper,
+//! the best mean power over periods and amplitudes ([`power_map`]); the mean power against
+//! the waves' heading ([`heading`]); and beyond the paper,
 //! the coexisting attractors of a case and their basins ([`attractors`]) and the
 //! continuation of its periodic orbits with their Floquet multipliers and bifurcations
 //! ([`continuation`]).
@@ -13,6 +14,7 @@
 pub mod attractors;
 pub mod chirp_map;
 pub mod continuation;
+pub mod heading;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;
@@ -24,6 +26,9 @@ pub use attractors::{
 };
 pub use chirp_map::{
     ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_map, chirp_response,
+};
+pub use heading::{
+    HeadingOptions, HeadingPoint, hull_heading_sweep, prescribed_heading_sweep, slope_split,
 };
 pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
 pub use regime::{RegimeOptions, RegimeReport, regime};
@@ -46,6 +51,10 @@ pub enum StudyError {
     /// A continuation could not start or go on.
     #[error("continuation: {0}")]
     Continuation(String),
+    /// A hull run could not be set up (a heading outside the BEM data, a state that
+    /// does not fit).
+    #[error("{0}")]
+    Hull(String),
     /// The run ended before the analysis window did.
     #[error("the run did not cover the analysis window [{t0}, {t1}] s")]
     NoWindow {

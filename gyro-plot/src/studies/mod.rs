@@ -1,6 +1,6 @@
 //! The plots of the study commands — `gyro-sim regime`, `sweep-pto`, `chirp-map`,
-//! `power-map`, `attractors`, `basins` and `continuation` with `--plot FILE.png`
-//! (docs/cli.md §4–7, §11–13) — one module per command (`attractors` draws both census
+//! `power-map`, `attractors`, `basins`, `continuation`, `hydro` and `heading-sweep` with
+//! `--plot FILE.png` (docs/cli.md §4–7, §11–16) — one module per command (`attractors` draws both census
 //! plots), each in two steps as the figures are:
 //!
 //! * `compute` turns what the command found into the plot's data: the classes and colours
@@ -16,6 +16,7 @@
 pub mod attractors;
 pub mod chirp_map;
 pub mod continuation;
+pub mod heading;
 pub mod hydro;
 pub mod power_map;
 pub mod regime;

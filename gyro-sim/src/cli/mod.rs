@@ -13,6 +13,8 @@
 //!   basins (`gyro-sim attractors`, `basins`); [`continuation`] — periodic orbits followed
 //!   in a parameter with their Floquet multipliers and bifurcations; [`csv_out`] — a
 //!   study's `--out FILE.csv`;
+//! * [`heading_sweep`] — the mean power against the waves' heading, for hulls with BEM
+//!   data and prescribed platforms (`gyro-sim heading-sweep`);
 //! * [`progress`] — the progress bar on stderr.
 //!
 //! [`parse`] and [`Invocation`] let another front end (the Python package) run the same
@@ -32,6 +34,7 @@ pub mod chirp_map;
 pub mod continuation;
 pub mod csv_out;
 pub mod figures;
+pub mod heading_sweep;
 pub mod hydro;
 pub mod outputs;
 pub mod power_map;
@@ -143,6 +146,13 @@ pub enum Command {
     /// the free-decay period of the linear Cummins model with the gyros locked, and the
     /// response amplitude operator at the data's periods of 3–20 s.
     Hydro(Box<hydro::HydroArgs>),
+    /// Mean PTO power against the waves' heading (table, JSON, polar PNG).
+    ///
+    /// For a hull with BEM data, the sea of --waves turned to each of --headings; for a
+    /// prescribed platform, the wave slope --pitch-deg split into pitch A cos β and roll
+    /// −A sin β. One run from rest of --duration s per heading, in parallel, the mean over
+    /// [--transient, --duration]; each unit's power beside the total.
+    HeadingSweep(Box<heading_sweep::HeadingSweepArgs>),
 }
 
 /// Why a command failed.
@@ -199,6 +209,7 @@ pub fn main() -> ExitCode {
         Command::RunCases(a) => cases::run_cases_main(&a),
         Command::Merge(a) => cases::merge_main(&a),
         Command::Hydro(a) => hydro::main(&a),
+        Command::HeadingSweep(a) => heading_sweep::main(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -411,7 +411,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
     })
 }
 
-fn sea_text(s: &gyro_engine::output::WavesSummary) -> String {
+pub(super) fn sea_text(s: &gyro_engine::output::WavesSummary) -> String {
     match s.kind {
         "regular" => format!(
             "regular waves H = {} m, T = {} s, heading {}°",
