@@ -291,3 +291,137 @@ fn prescribed_runs_have_no_energy_balance() {
     let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
     assert!(v.get("energy").is_none(), "{v}");
 }
+
+/// `regime` on a hull in regular waves runs the hull (not the tree without its waves):
+/// its window's mean power of gimbal_a is the one `heading-sweep` finds at β = 0 over the
+/// same span, through another path (the study's coordinate against the sweep's run).
+#[test]
+fn regime_on_a_hull_runs_it_in_regular_waves() {
+    let spec = iswec();
+    let common = [
+        "--spec",
+        &spec,
+        "--wave-height",
+        "0.8",
+        "--period",
+        "5",
+        "--c-pto",
+        "4750",
+        "-q",
+    ];
+    let mut args = vec![
+        "regime",
+        "--waves",
+        "regular",
+        "--transient-periods",
+        "40",
+        "--window-periods",
+        "24",
+        "--json",
+    ];
+    args.extend(common);
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["waves"]["kind"], "regular");
+    assert_eq!(v["waves"]["height_m"], 0.8);
+    assert_eq!(v["coordinate"], "gimbal_a");
+    let regime_w = v["mean_power_w"].as_f64().unwrap();
+    let mut sweep = vec![
+        "heading-sweep",
+        "--headings",
+        "0",
+        "--duration",
+        "320",
+        "--transient",
+        "200",
+        "--json",
+    ];
+    sweep.extend(common);
+    let o = run(&sweep);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let h: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let unit_a = h["points"][0]["units_w"][0].as_f64().unwrap();
+    assert!(regime_w > 1000.0, "{regime_w}");
+    assert!(
+        (regime_w - unit_a).abs() <= 1e-6 * unit_a,
+        "regime {regime_w} W, heading-sweep {unit_a} W"
+    );
+}
+
+#[test]
+fn sweep_pto_on_a_hull_reports_its_waves() {
+    let o = run(&[
+        "sweep-pto",
+        "--spec",
+        &iswec(),
+        "--wave-height",
+        "0.8",
+        "--period",
+        "5",
+        "--c-range",
+        "1000:9000",
+        "--steps",
+        "3",
+        "--transient-periods",
+        "20",
+        "--window-periods",
+        "12",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["waves"]["kind"], "regular");
+    assert_eq!(v["amplitude_deg"], serde_json::json!([0.0, 0.0, 0.0]));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    assert!(
+        points
+            .iter()
+            .all(|p| p["mean_power_w"].as_f64().unwrap() > 0.0),
+        "{v}"
+    );
+}
+
+/// The studies that take no waves refuse a hull (they ran it without its waves before);
+/// the ones that do, refuse what they cannot do.
+#[test]
+fn studies_refuse_what_a_hull_cannot_take() {
+    let spec = iswec();
+    let cases: Vec<(Vec<&str>, &[&str])> = vec![
+        (vec!["attractors", "--spec", &spec], &["attractors", "BEM"]),
+        (vec!["basins", "--spec", &spec], &["BEM"]),
+        (vec!["power-map", "--spec", &spec], &["power-map", "BEM"]),
+        (vec!["chirp-map", "--spec", &spec], &["chirp-map", "BEM"]),
+        (
+            vec!["regime", "--spec", &spec, "--waves", "jonswap"],
+            &["--waves", "jonswap"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--yaw-deg", "3"],
+            &["--yaw-deg", "held"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--pitch-deg", "8"],
+            &["--pitch-deg", "free"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--period", "40"],
+            &["--period", "BEM data"],
+        ),
+        (
+            vec!["regime", "--wave-height", "1"],
+            &["--wave-height", "BEM"],
+        ),
+        (vec!["sweep-pto", "--heading", "30"], &["--heading", "BEM"]),
+    ];
+    for (mut args, words) in cases {
+        args.push("-q");
+        let o = run(&args);
+        assert_eq!(o.code, 2, "{args:?}: exit {}, {}", o.code, o.stderr);
+        for w in words {
+            assert!(o.stderr.contains(w), "{args:?}: no {w:?} in {}", o.stderr);
+        }
+    }
+}

@@ -15,6 +15,7 @@
 //! `M_exc,r(t) = Σ_k Re(X_r(ω_k, β_k) a_k e^{i(ω_k t + φ_k)})` comes from the wave
 //! components ([`waves`]).
 
+pub mod coordinate;
 pub mod energy;
 pub mod linear;
 pub mod report;

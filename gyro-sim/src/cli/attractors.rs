@@ -145,6 +145,7 @@ impl CensusArgs {
             &self.waves,
             &self.steady,
             &self.tolerances,
+            ("attractors", None),
         )?;
         Ok(CensusCase {
             c_pto: c_pto.unwrap_or(case.spec_c_pto),

@@ -195,7 +195,7 @@ pub fn prepare(args: &ChirpMapArgs) -> Result<Prepared, CliError> {
     let (rtol, atol) = args.tolerances.values()?;
     let sweep = args.sweep;
     check_plot(args.plot.as_deref(), &[])?;
-    let loaded = load_study(&args.spec, &args.tree, false)?;
+    let loaded = load_study(&args.spec, &args.tree, false, "chirp-map")?;
     loaded.require_prescribed_pitch("chirp-map")?;
     let opts = ChirpMapOptions {
         duration,

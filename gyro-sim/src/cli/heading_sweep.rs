@@ -297,7 +297,7 @@ fn prescribed_platform(
             ));
         }
     };
-    let loaded = load_study(&args.spec, &args.tree, true)?;
+    let loaded = load_study(&args.spec, &args.tree, true, "heading-sweep")?;
     let units = vec![loaded.coordinate.clone().unwrap_or_else(|| "gimbal".into())];
     let default_c = loaded.default_c_pto;
     let platform = Platform::Prescribed {

@@ -150,7 +150,7 @@ pub fn prepare(args: &PowerMapArgs) -> Result<Prepared, CliError> {
         check_output_path("--out", p)?;
     }
     check_plot(args.plot.as_deref(), &[("--out", args.out.as_deref())])?;
-    let loaded = load_study(&args.spec, &args.tree, true)?;
+    let loaded = load_study(&args.spec, &args.tree, true, "power-map")?;
     loaded.require_prescribed_pitch("power-map")?;
     Ok(Prepared {
         periods,

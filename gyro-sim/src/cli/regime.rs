@@ -17,13 +17,13 @@ use gyro_engine::studies::{RegimeOptions, RegimeReport, regime};
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Num, SpecArgs, TreeArgs, damping, num};
+use super::args::{HarmonicArgs, Num, SpecArgs, TreeArgs, WaveArgs, damping, num};
 use super::budget;
 use super::study::{
     PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power,
     regime_words, sig, study_failed, to_json,
 };
-use super::study_model::load_study;
+use super::study_model::{HullSea, load_study_in};
 use gyro_plot::studies::{self, Labels};
 
 /// The flags of `gyro-sim regime` (which has no progress bar: `--quiet` silences the
@@ -39,6 +39,11 @@ pub struct RegimeArgs {
 
     #[command(flatten)]
     pub tree: TreeArgs,
+
+    /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
+    /// DEG`) at --period.
+    #[command(flatten)]
+    pub sea: WaveArgs,
 
     /// PTO damping c_PTO, N m s/rad, ≥ 0 [default: the spec's pto.damping].
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
@@ -71,24 +76,36 @@ pub struct Case {
     pub options: RegimeOptions,
     /// The chosen coordinate of a tree.
     pub coordinate: Option<String>,
+    /// A hull's regular waves (their period is the case's).
+    pub sea: Option<gyro_engine::output::WavesSummary>,
 }
 
 impl Case {
     /// Checks the flags (before the spec is read), reads the spec, picks the equations
-    /// and, for the full model of one gimbal, the Jacobian.
+    /// and, for the full model of one gimbal, the Jacobian. `sea`: the wave flags, for a
+    /// `command` that puts a hull with BEM data in regular waves (`None`: it refuses
+    /// hulls).
     pub fn new(
         spec: &SpecArgs,
         tree: &TreeArgs,
         waves: &HarmonicArgs,
         steady: &SteadyArgs,
         tol: &ToleranceArgs,
+        (command, sea): (&str, Option<&WaveArgs>),
     ) -> Result<Case, CliError> {
         let (excitation, _) = waves.build()?;
         let options = steady.options(tol)?;
         check_steady_work(&options, excitation.period())?;
-        let loaded = load_study(spec, tree, true)?;
+        let sea = sea.map(|waves| HullSea {
+            waves,
+            period: excitation.period(),
+        });
+        let loaded = load_study_in(spec, tree, true, command, sea)?;
         // A free rotation is not prescribed: its amplitude is 0.
         let (excitation, amplitude_deg) = waves.build_with_free(&loaded.free)?;
+        if loaded.sea.is_some() {
+            refuse_held_motion(amplitude_deg, &loaded.origin)?;
+        }
         Ok(Case {
             provenance: loaded.provenance(),
             equations: loaded.model,
@@ -99,6 +116,7 @@ impl Case {
             amplitude_deg,
             options,
             coordinate: loaded.coordinate,
+            sea: loaded.sea,
         })
     }
 
@@ -109,11 +127,35 @@ impl Case {
             .coordinate
             .as_ref()
             .map_or(String::new(), |c| format!(" (coordinate {c})"));
+        if let Some(w) = &self.sea {
+            return format!(
+                "{} model{coordinate}, hull in regular waves H = {} m, heading {}°, T = {} s",
+                self.equations.name(),
+                sig(w.height_m, 6),
+                sig(w.heading_deg, 6),
+                sig(self.excitation.period(), 6)
+            );
+        }
         format!(
             "{} model{coordinate}, roll {r}°, pitch {p}°, yaw {y}°, T = {} s",
             self.equations.name(),
             sig(self.excitation.period(), 6)
         )
+    }
+}
+
+/// A hull's rotations are free (refused by name already) or held at 0: a prescribed
+/// amplitude on a held one is exit 2 naming its flag.
+fn refuse_held_motion(amplitude_deg: [f64; 3], origin: &str) -> Result<(), CliError> {
+    let flags = ["--roll-deg", "--pitch-deg", "--yaw-deg"];
+    match amplitude_deg.iter().position(|&a| a != 0.0) {
+        Some(i) => Err(CliError::Usage(format!(
+            "{}: expected 0 or nothing: {} is held at 0 on {origin}, a hull with BEM data (driven by --waves), found {}",
+            flags[i],
+            ["roll", "pitch", "yaw"][i],
+            amplitude_deg[i]
+        ))),
+        None => Ok(()),
     }
 }
 
@@ -137,6 +179,9 @@ struct RegimeJson<'a> {
     /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
     #[serde(skip_serializing_if = "Option::is_none")]
     coordinate: Option<&'a str>,
+    /// A hull's regular waves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    waves: Option<&'a gyro_engine::output::WavesSummary>,
     amplitude_deg: [f64; 3],
     transient_periods: usize,
     window_periods: usize,
@@ -160,6 +205,7 @@ fn prepare(args: &RegimeArgs) -> Result<(Case, f64), CliError> {
         &args.waves,
         &args.steady,
         &args.tolerances,
+        ("regime", Some(&args.sea)),
     )?;
     let c_pto = c_pto.unwrap_or(case.spec_c_pto);
     Ok((case, c_pto))
@@ -170,6 +216,7 @@ fn report_json<'a>(case: &'a Case, report: &'a RegimeReport) -> RegimeJson<'a> {
         model: case.equations.name(),
         spec: &case.spec_origin,
         coordinate: case.coordinate.as_deref(),
+        waves: case.sea.as_ref(),
         amplitude_deg: case.amplitude_deg,
         transient_periods: case.options.transient_periods,
         window_periods: case.options.window_periods,

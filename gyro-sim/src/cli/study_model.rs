@@ -3,16 +3,23 @@
 //!
 //! A study of a tree applies its c_PTO to every joint's PTO and reports the chosen
 //! coordinate's absorbed power; `--q0` sets the other coordinates' initial values and
-//! `--wave-moment` drives the free rotations at each case's forcing period.
+//! `--wave-moment` drives the free rotations at each case's forcing period. A hull with
+//! BEM data is run in regular waves of the wave flags at each case's period
+//! ([`HullCoordinate`]), for the studies of one harmonic case that take them.
 
 use gyro_engine::equations::{Jacobian, ModelKind};
+use gyro_engine::hull::HullHydro;
+use gyro_engine::hull::coordinate::HullCoordinate;
+use gyro_engine::hull::run::HULL_STATES;
 use gyro_engine::model::{Dynamics, TreeVisitor};
+use gyro_engine::output::WavesSummary;
 use gyro_engine::provenance::{Provenance, SpecSource};
 use gyro_engine::simulate::{DynCoordinate, StudyModel, TreeCoordinate};
 use model_spec::{Rotation, Spec};
 
 use super::CliError;
-use super::args::{SpecArgs, TreeArgs};
+use super::args::{ReadSpec, SpecArgs, TreeArgs, WaveArgs};
+use super::simulate_hull::{is_hull, load_hydro};
 use super::simulate_tree::{
     TreeSetup, free_rotations, refuse_on_one_gimbal, require_full, visit_model,
 };
@@ -33,6 +40,8 @@ pub struct StudyLoaded {
     pub free: Vec<Rotation>,
     /// The chosen coordinate's name, for a tree.
     pub coordinate: Option<String>,
+    /// For a hull with BEM data: its regular waves (at the case's period).
+    pub sea: Option<WavesSummary>,
 }
 
 impl StudyLoaded {
@@ -58,14 +67,53 @@ impl StudyLoaded {
     }
 }
 
+/// The sea a study of one harmonic case puts a hull with BEM data in: the wave flags,
+/// and the case's period.
+#[derive(Clone, Copy)]
+pub struct HullSea<'a> {
+    /// `--waves regular --wave-height --heading`.
+    pub waves: &'a WaveArgs,
+    /// The case's period, s.
+    pub period: f64,
+}
+
 /// Reads the spec and loads its study model; `harmonic` says whether the study's
-/// excitation is harmonic (wave moments need it).
+/// excitation is harmonic (wave moments need it). A hull with BEM data is refused: the
+/// `command` takes no waves.
 pub fn load_study(
     spec: &SpecArgs,
     tree: &TreeArgs,
     harmonic: bool,
+    command: &str,
+) -> Result<StudyLoaded, CliError> {
+    load_study_in(spec, tree, harmonic, command, None)
+}
+
+/// [`load_study`] for a study that puts a hull with BEM data in `sea` (`None`: it takes
+/// no hull). Wave flags on a spec without BEM data are exit 2 naming the flag.
+pub fn load_study_in(
+    spec: &SpecArgs,
+    tree: &TreeArgs,
+    harmonic: bool,
+    command: &str,
+    sea: Option<HullSea<'_>>,
 ) -> Result<StudyLoaded, CliError> {
     let read = spec.read()?;
+    if is_hull(&read.spec) {
+        return match sea {
+            Some(sea) => load_hull(spec.model, tree, read, command, sea),
+            None => Err(CliError::Usage(format!(
+                "{command}: expected a spec without BEM data ([platform.hull.hydro]), found {}, a hull with BEM data (simulate, regime, sweep-pto and heading-sweep take its --waves)",
+                read.origin
+            ))),
+        };
+    }
+    if let Some(flag) = sea.and_then(|s| s.waves.given()) {
+        return Err(CliError::Usage(format!(
+            "{flag}: expected a hull with BEM data ([platform.hull.hydro]), found {}, whose platform motion is prescribed or driven by --wave-moment",
+            read.origin
+        )));
+    }
     if read.spec.is_single_gimbal() {
         refuse_on_one_gimbal(tree, &read)?;
         let jacobian = match spec.model {
@@ -84,6 +132,7 @@ pub fn load_study(
             default_c_pto: loaded.gimbal.damping,
             free: Vec::new(),
             coordinate: None,
+            sea: None,
         });
     }
     require_full(spec.model, &read)?;
@@ -97,6 +146,52 @@ pub fn load_study(
         coordinate: Some(setup.coordinates[setup.chosen].name.clone()),
         origin: read.origin,
         source: read.source,
+        sea: None,
+    })
+}
+
+/// A hull with BEM data in regular waves of `sea` (JONSWAP is refused: a study of one
+/// harmonic case), seen through the chosen coordinate.
+fn load_hull(
+    model: ModelKind,
+    tree: &TreeArgs,
+    read: ReadSpec,
+    command: &str,
+    sea: HullSea<'_>,
+) -> Result<StudyLoaded, CliError> {
+    require_full(model, &read)?;
+    if sea.waves.waves.as_deref() == Some("jonswap") {
+        return Err(CliError::Usage(format!(
+            "--waves: expected regular for {command} (the steady state of one harmonic case), found jonswap"
+        )));
+    }
+    if !tree.wave_moment.is_empty() {
+        return Err(CliError::Usage(format!(
+            "--wave-moment: expected --waves for {}, a hull with BEM data (the wave moments come from its files), found --wave-moment",
+            read.origin
+        )));
+    }
+    let hydro = load_hydro(&read)?;
+    let w = &hydro.rotations[0].omega;
+    let built = sea.waves.build(sea.period, (w[0], w[w.len() - 1]))?;
+    let setup = TreeSetup::new(&read.spec, tree, [0.0, 0.0], false)?;
+    let summary = built.summary;
+    let visit = BuildHull {
+        setup: &setup,
+        hydro,
+        height: summary.height_m,
+        heading_deg: summary.heading_deg,
+    };
+    let coordinate = visit_model(model, &read, visit)?;
+    Ok(StudyLoaded {
+        model: StudyModel::Tree(coordinate),
+        jacobian: None,
+        default_c_pto: chosen_damping(&read.spec, &setup),
+        free: free_rotations(&read.spec),
+        coordinate: Some(setup.coordinates[setup.chosen].name.clone()),
+        origin: read.origin,
+        source: read.source,
+        sea: Some(summary),
     })
 }
 
@@ -137,5 +232,56 @@ impl TreeVisitor for Build<'_> {
             wave_amplitude: s.wave_amplitude.clone(),
             locked: s.locked.clone(),
         })
+    }
+}
+
+/// Boxes the generated model of a hull's structure with its BEM data, seen through the
+/// chosen coordinate.
+struct BuildHull<'a> {
+    setup: &'a TreeSetup,
+    hydro: HullHydro,
+    height: f64,
+    heading_deg: f64,
+}
+
+/// The smaller state a hull run can take (as `simulate`'s).
+const SMALL_STATES: usize = 16;
+
+impl TreeVisitor for BuildHull<'_> {
+    type Output = Box<dyn DynCoordinate>;
+
+    fn visit<const N: usize, const S: usize, D>(
+        self,
+        model: &D,
+        _ptos: usize,
+        _waves: usize,
+        _locked: usize,
+    ) -> Self::Output
+    where
+        D: Dynamics<N> + Clone + Send + Sync + 'static,
+    {
+        let s = self.setup;
+        let base: Vec<f64> = s.q0.iter().chain(&s.q_dot0).copied().collect();
+        if 2 * N + self.hydro.states() <= SMALL_STATES {
+            Box::new(HullCoordinate::<D, N, SMALL_STATES> {
+                model: model.clone(),
+                hydro: self.hydro,
+                height: self.height,
+                heading_deg: self.heading_deg,
+                k: s.chosen,
+                base,
+                locked: s.locked.clone(),
+            })
+        } else {
+            Box::new(HullCoordinate::<D, N, HULL_STATES> {
+                model: model.clone(),
+                hydro: self.hydro,
+                height: self.height,
+                heading_deg: self.heading_deg,
+                k: s.chosen,
+                base,
+                locked: s.locked.clone(),
+            })
+        }
     }
 }

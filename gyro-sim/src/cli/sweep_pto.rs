@@ -28,7 +28,7 @@ use gyro_engine::studies::{
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Pair, SpecArgs, TreeArgs, pair};
+use super::args::{HarmonicArgs, Pair, SpecArgs, TreeArgs, WaveArgs, pair};
 use super::budget;
 use super::progress::CaseBar;
 use super::regime::{Case, one_line};
@@ -57,6 +57,11 @@ pub struct SweepPtoArgs {
 
     #[command(flatten)]
     pub tree: TreeArgs,
+
+    /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
+    /// DEG`) at --period.
+    #[command(flatten)]
+    pub sea: WaveArgs,
 
     /// The dampings swept, A:B, N m s/rad, with 0 ≤ A < B.
     #[arg(long, value_name = "A:B", default_value = "0:20000", value_parser = pair, allow_hyphen_values = true)]
@@ -247,6 +252,9 @@ pub struct SweepJson<'a, P, R> {
     /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
     #[serde(skip_serializing_if = "Option::is_none")]
     coordinate: Option<&'a str>,
+    /// A hull's regular waves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    waves: Option<&'a gyro_engine::output::WavesSummary>,
     amplitude_deg: [f64; 3],
     period_s: f64,
     c_range: [f64; 2],
@@ -306,6 +314,7 @@ pub fn prepare(args: &SweepPtoArgs) -> Result<Prepared, CliError> {
         &args.waves,
         &args.steady,
         &args.tolerances,
+        ("sweep-pto", Some(&args.sea)),
     )?;
     let period = case.excitation.period();
     let o = &case.options;
@@ -405,6 +414,7 @@ impl Prepared {
             model: case.equations.name(),
             spec: &case.spec_origin,
             coordinate: case.coordinate.as_deref(),
+            waves: case.sea.as_ref(),
             amplitude_deg: case.amplitude_deg,
             period_s: case.excitation.period(),
             c_range: [self.c_range.0, self.c_range.1],
