@@ -214,3 +214,214 @@ fn heading_splits_a_prescribed_slope_into_roll_and_pitch() {
     let o = run(&["simulate", "--heading", "30", "--hs", "2"]);
     usage(&o, &["--hs", "BEM data"]);
 }
+
+/// The energy balance of `simulate --json` on a hull (docs/hydro.md §6; issue 14: "the
+/// energy balance … closes to 1 %"): in a spread JONSWAP sea, the excitation's work is
+/// what went into radiation, the PTOs, friction and Δh, to 1 % (measured: 1e-9 over 600 s), and each
+/// joint's PTO energy is the one its power meter integrated by another quadrature.
+#[test]
+fn the_json_energy_balance_closes() {
+    let o = run(&[
+        "simulate",
+        "--spec",
+        &iswec(),
+        "--waves",
+        "jonswap",
+        "--hs",
+        "2",
+        "--tp",
+        "7",
+        "--spreading",
+        "10",
+        "--heading",
+        "20",
+        "--duration",
+        "300",
+        "--c-pto",
+        "4750",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let e = &v["energy"];
+    let f = |k: &str| {
+        e[k].as_f64()
+            .unwrap_or_else(|| panic!("energy.{k} missing: {e}"))
+    };
+    let exc = f("excitation_j");
+    assert!(exc > 0.0 && f("radiated_j") > 0.0 && f("pto_j") > 0.0 && f("friction_j") > 0.0);
+    assert_eq!(f("duration_s"), 300.0);
+    assert!((f("excitation_mean_w") - exc / 300.0).abs() < 1e-9 * exc);
+    for k in [
+        "hull_damping_j",
+        "spin_motor_j",
+        "spin_motor_mean_w",
+        "mechanical_change_j",
+        "jacobi_change_j",
+    ] {
+        assert!(f(k).is_finite(), "{k}");
+    }
+    assert!(f("residual_j").abs() <= 0.01 * exc, "{e}");
+    assert!((f("relative_residual") - f("residual_j") / exc).abs() < 1e-12);
+    let joints = e["joints"].as_array().unwrap();
+    let names: Vec<&str> = joints.iter().map(|j| j["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["gimbal_a", "gimbal_b"]);
+    let coordinates = v["coordinates"].as_array().unwrap();
+    for j in joints {
+        let c = coordinates.iter().find(|c| c["name"] == j["name"]).unwrap();
+        let metered = c["pto"]["energy_j"].as_f64().unwrap();
+        let pto = j["pto_j"].as_f64().unwrap();
+        assert!(
+            (pto - metered).abs() <= 1e-5 * metered,
+            "{pto} against {metered}"
+        );
+        // Friction and PTO both damp q̇: their ratio is c_f / c_PTO = 2000 / 4750.
+        let ratio = j["friction_j"].as_f64().unwrap() / pto;
+        assert!((ratio - 2000.0 / 4750.0).abs() < 1e-9, "{ratio}");
+    }
+    let total: f64 = joints.iter().map(|j| j["pto_j"].as_f64().unwrap()).sum();
+    assert!((total - f("pto_j")).abs() < 1e-9 * total);
+}
+
+#[test]
+fn prescribed_runs_have_no_energy_balance() {
+    let o = run(&["simulate", "--duration", "5", "--json", "-q"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert!(v.get("energy").is_none(), "{v}");
+}
+
+/// `regime` on a hull in regular waves runs the hull (not the tree without its waves):
+/// its window's mean power of gimbal_a is the one `heading-sweep` finds at β = 0 over the
+/// same span, through another path (the study's coordinate against the sweep's run).
+#[test]
+fn regime_on_a_hull_runs_it_in_regular_waves() {
+    let spec = iswec();
+    let common = [
+        "--spec",
+        &spec,
+        "--wave-height",
+        "0.8",
+        "--period",
+        "5",
+        "--c-pto",
+        "4750",
+        "-q",
+    ];
+    let mut args = vec![
+        "regime",
+        "--waves",
+        "regular",
+        "--transient-periods",
+        "40",
+        "--window-periods",
+        "24",
+        "--json",
+    ];
+    args.extend(common);
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["waves"]["kind"], "regular");
+    assert_eq!(v["waves"]["height_m"], 0.8);
+    assert_eq!(v["coordinate"], "gimbal_a");
+    let regime_w = v["mean_power_w"].as_f64().unwrap();
+    let mut sweep = vec![
+        "heading-sweep",
+        "--headings",
+        "0",
+        "--duration",
+        "320",
+        "--transient",
+        "200",
+        "--json",
+    ];
+    sweep.extend(common);
+    let o = run(&sweep);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let h: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let unit_a = h["points"][0]["units_w"][0].as_f64().unwrap();
+    assert!(regime_w > 1000.0, "{regime_w}");
+    assert!(
+        (regime_w - unit_a).abs() <= 1e-6 * unit_a,
+        "regime {regime_w} W, heading-sweep {unit_a} W"
+    );
+}
+
+#[test]
+fn sweep_pto_on_a_hull_reports_its_waves() {
+    let o = run(&[
+        "sweep-pto",
+        "--spec",
+        &iswec(),
+        "--wave-height",
+        "0.8",
+        "--period",
+        "5",
+        "--c-range",
+        "1000:9000",
+        "--steps",
+        "3",
+        "--transient-periods",
+        "20",
+        "--window-periods",
+        "12",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["waves"]["kind"], "regular");
+    assert_eq!(v["amplitude_deg"], serde_json::json!([0.0, 0.0, 0.0]));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    assert!(
+        points
+            .iter()
+            .all(|p| p["mean_power_w"].as_f64().unwrap() > 0.0),
+        "{v}"
+    );
+}
+
+/// The studies that take no waves refuse a hull (they ran it without its waves before);
+/// the ones that do, refuse what they cannot do.
+#[test]
+fn studies_refuse_what_a_hull_cannot_take() {
+    let spec = iswec();
+    let cases: Vec<(Vec<&str>, &[&str])> = vec![
+        (vec!["attractors", "--spec", &spec], &["attractors", "BEM"]),
+        (vec!["basins", "--spec", &spec], &["BEM"]),
+        (vec!["power-map", "--spec", &spec], &["power-map", "BEM"]),
+        (vec!["chirp-map", "--spec", &spec], &["chirp-map", "BEM"]),
+        (
+            vec!["regime", "--spec", &spec, "--waves", "jonswap"],
+            &["--waves", "jonswap"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--yaw-deg", "3"],
+            &["--yaw-deg", "held"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--pitch-deg", "8"],
+            &["--pitch-deg", "free"],
+        ),
+        (
+            vec!["regime", "--spec", &spec, "--period", "40"],
+            &["--period", "BEM data"],
+        ),
+        (
+            vec!["regime", "--wave-height", "1"],
+            &["--wave-height", "BEM"],
+        ),
+        (vec!["sweep-pto", "--heading", "30"], &["--heading", "BEM"]),
+    ];
+    for (mut args, words) in cases {
+        args.push("-q");
+        let o = run(&args);
+        assert_eq!(o.code, 2, "{args:?}: exit {}, {}", o.code, o.stderr);
+        for w in words {
+            assert!(o.stderr.contains(w), "{args:?}: no {w:?} in {}", o.stderr);
+        }
+    }
+}
