@@ -21,9 +21,7 @@ const SMALL_STATES: usize = 16;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
-use gyro_engine::output::{
-    CoordinateSummary, EnergySummary, ExcitationSummary, FinalState, PtoSummary, Summary,
-};
+use gyro_engine::output::{EnergySummary, ExcitationSummary, FinalState, Summary};
 use gyro_engine::provenance::Provenance;
 use gyro_engine::pto::{self, PtoLaw};
 use gyro_engine::simulate::tree::TreeRunError;
@@ -36,7 +34,9 @@ use super::args::{ReadSpec, WaveArgs};
 use super::outputs::{Closed, Columns, RunOutputs};
 use super::progress::RunProgress;
 use super::simulate::{CheckedFlags, SimulateArgs, Simulated, integrator_text, run_failed, short};
-use super::simulate_tree::{Coordinate, TreeSetup, require_full, visit_model};
+use super::simulate_tree::{
+    Coordinate, TreeSetup, coordinate_summaries, require_full, run_lines, visit_model,
+};
 
 /// Whether a spec is a hull with BEM data.
 pub fn is_hull(spec: &Spec) -> bool {
@@ -457,25 +457,8 @@ fn labels(p: &HullPlan, flavour: &str, mean_w: f64, max_w: f64) -> PlotLabels {
 fn summary(p: &HullPlan, r: &HullReport) -> Summary {
     let n = p.coordinates.len();
     let k = p.chosen;
-    let coordinates = p
-        .coordinates
-        .iter()
-        .enumerate()
-        .map(|(i, c)| CoordinateSummary {
-            name: c.name.clone(),
-            q: r.end_y[i],
-            q_dot: r.end_y[n + i],
-            pto: c.pto.map(|j| {
-                let m = &r.meters[j];
-                PtoSummary {
-                    c_pto: [p.pto[j].c_pto(0.0), p.pto[j].c_pto(p.duration)],
-                    mean_power_w: m.mean_w(),
-                    max_power_w: m.max_w(),
-                    energy_j: m.energy_j(),
-                }
-            }),
-        })
-        .collect();
+    let ends = (&r.end_y[..n], &r.end_y[n..]);
+    let coordinates = coordinate_summaries(&p.coordinates, &p.pto, &r.meters, ends, p.duration);
     let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
     Summary {
         model: p.model.name(),
@@ -554,35 +537,8 @@ fn human(p: &HullPlan, s: &Summary) -> String {
             fits.join(", "),
             p.hydro.states()
         ),
-        format!(
-            "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
-            short(s.duration_s),
-            s.steps_accepted,
-            s.steps_rejected,
-            s.rhs_evaluations,
-            short(s.wall_time_s)
-        ),
     ];
-    for c in s.coordinates.iter().flatten() {
-        let power = c.pto.as_ref().map_or(String::new(), |t| {
-            format!(
-                ", mean power {} W, max {} W",
-                short(t.mean_power_w),
-                short(t.max_power_w)
-            )
-        });
-        lines.push(format!(
-            "  {:<11} final {} rad, {} rad/s{power}",
-            c.name,
-            short(c.q),
-            short(c.q_dot)
-        ));
-    }
-    lines.push(format!(
-        "  power       total mean {} W, max {} W (absorbed, Σ c_PTO q̇²)",
-        short(s.mean_power_w),
-        short(s.max_power_w)
-    ));
+    lines.extend(run_lines(s));
     if let Some(e) = &s.energy {
         lines.push(energy_line(e));
     }

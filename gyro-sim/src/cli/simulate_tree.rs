@@ -654,28 +654,74 @@ fn pto_text(p: &TreePlan) -> String {
     format!("{} N m s/rad", parts.join(", "))
 }
 
-fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
-    let k = p.chosen;
-    let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
-    let coordinates = p
-        .coordinates
+/// Each coordinate's end state `q`, `q_dot` and, for a joint, its PTO's law over the run
+/// of `duration` s and what its meter measured (a tree's run or a hull's).
+pub(super) fn coordinate_summaries(
+    coordinates: &[Coordinate],
+    laws: &[PtoLaw],
+    meters: &[PowerMeter],
+    (q, q_dot): (&[f64], &[f64]),
+    duration: f64,
+) -> Vec<CoordinateSummary> {
+    coordinates
         .iter()
         .enumerate()
         .map(|(i, c)| CoordinateSummary {
             name: c.name.clone(),
-            q: r.end_q[i],
-            q_dot: r.end_q_dot[i],
+            q: q[i],
+            q_dot: q_dot[i],
             pto: c.pto.map(|j| {
-                let m = &r.meters[j];
+                let m = &meters[j];
                 PtoSummary {
-                    c_pto: [p.pto[j].c_pto(0.0), p.pto[j].c_pto(p.duration)],
+                    c_pto: [laws[j].c_pto(0.0), laws[j].c_pto(duration)],
                     mean_power_w: m.mean_w(),
                     max_power_w: m.max_w(),
                     energy_j: m.energy_j(),
                 }
             }),
         })
-        .collect();
+        .collect()
+}
+
+/// The human summary's lines of a run of several coordinates: the run's counts, each
+/// coordinate's end state and power, the total power.
+pub(super) fn run_lines(s: &Summary) -> Vec<String> {
+    let mut lines = vec![format!(
+        "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
+        short(s.duration_s),
+        s.steps_accepted,
+        s.steps_rejected,
+        s.rhs_evaluations,
+        short(s.wall_time_s)
+    )];
+    for c in s.coordinates.iter().flatten() {
+        let power = c.pto.as_ref().map_or(String::new(), |t| {
+            format!(
+                ", mean power {} W, max {} W",
+                short(t.mean_power_w),
+                short(t.max_power_w)
+            )
+        });
+        lines.push(format!(
+            "  {:<11} final {} rad, {} rad/s{power}",
+            c.name,
+            short(c.q),
+            short(c.q_dot)
+        ));
+    }
+    lines.push(format!(
+        "  power       total mean {} W, max {} W (absorbed, Σ c_PTO q̇²)",
+        short(s.mean_power_w),
+        short(s.max_power_w)
+    ));
+    lines
+}
+
+fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
+    let k = p.chosen;
+    let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
+    let ends = (&r.end_q[..], &r.end_q_dot[..]);
+    let coordinates = coordinate_summaries(&p.coordinates, &p.pto, &r.meters, ends, p.duration);
     Summary {
         model: p.model.name(),
         flavour: r.flavour,
@@ -719,35 +765,8 @@ fn human(p: &TreePlan, s: &Summary) -> String {
         format!("  spec        {}", s.spec),
         format!("  excitation  {}", excitation_text(&s.excitation)),
         format!("  PTO         {}", pto_text(p)),
-        format!(
-            "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
-            short(s.duration_s),
-            s.steps_accepted,
-            s.steps_rejected,
-            s.rhs_evaluations,
-            short(s.wall_time_s)
-        ),
     ];
-    for c in s.coordinates.iter().flatten() {
-        let power = c.pto.as_ref().map_or(String::new(), |t| {
-            format!(
-                ", mean power {} W, max {} W",
-                short(t.mean_power_w),
-                short(t.max_power_w)
-            )
-        });
-        lines.push(format!(
-            "  {:<11} final {} rad, {} rad/s{power}",
-            c.name,
-            short(c.q),
-            short(c.q_dot)
-        ));
-    }
-    lines.push(format!(
-        "  power       total mean {} W, max {} W (absorbed, Σ c_PTO q̇²)",
-        short(s.mean_power_w),
-        short(s.max_power_w)
-    ));
+    lines.extend(run_lines(s));
     if let Some([x, y, z]) = s.max_reaction_nm {
         lines.push(format!(
             "  reaction    largest moment on the platform |M| = [{}, {}, {}] N m (roll, pitch, yaw axes)",
