@@ -15,6 +15,11 @@ PRELUDE = """
 import os, signal, sys, threading, time
 import gyro
 
+# A process started with SIGINT ignored (a background job of a script, nohup) has no
+# KeyboardInterrupt, and its children inherit that; these cases are about a terminal's
+# Ctrl-C, so each starts from Python's default handler.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 # About 12 s of work uninterrupted (a 1e5 s run takes 1.2 s on the CI machine).
 LONG = dict(duration=1e6, dt_out=100.0)
 
