@@ -837,6 +837,9 @@ pub struct Summary {
     /// put on the platform over the output grid, [roll, pitch, yaw] axes, N m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_reaction_nm: Option<[f64; 3]>,
+    /// For a one-coordinate run: the PTO's metrics (docs/pto.md §2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pto_metrics: Option<crate::pto::PtoMetrics>,
 }
 
 /// One coordinate of a multi-body run.

@@ -41,6 +41,17 @@ pub(crate) fn gauss_legendre_8(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) ->
     r * sum
 }
 
+/// The 8-point Gauss–Legendre nodes and weights on `[a, b]` (the weights sum to `b − a`):
+/// for a quadrature of several integrands from one evaluation of the state per node.
+pub(crate) fn gauss_legendre_8_nodes(a: f64, b: f64) -> [(f64, f64); 8] {
+    let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
+    std::array::from_fn(|i| {
+        let (x, w) = (GL_X[i % 4], GL_W[i % 4]);
+        let t = if i < 4 { m - r * x } else { m + r * x };
+        (t, r * w)
+    })
+}
+
 /// The energy `∫ₐᵇ c_PTO(t) ε̇(t)² dt` (J) for a precession rate given as a function of
 /// time on `[a, b]` — the one quadrature of power in the crate: 8-point Gauss–Legendre,
 /// exact for a polynomial ε̇ of degree ≤ 7 with a c_PTO linear in time. Zero when `b ≤ a`.

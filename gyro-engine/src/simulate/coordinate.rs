@@ -90,6 +90,12 @@ where
         E: Excitation + ?Sized,
         O: Observer,
     {
+        if !cfg.pto.is_damper() {
+            return Err(IntegrateError::InvalidArgument(format!(
+                "the {} PTO law is for one-coordinate models; a tree's joints take the damper",
+                cfg.pto.control.name()
+            )));
+        }
         let (k, n) = (self.k, N);
         let mut y0 = self.base;
         y0[k] = cfg.y0[0];
@@ -98,7 +104,7 @@ where
             t0: cfg.t0,
             t_end: cfg.t_end,
             y0,
-            pto: vec![cfg.pto; self.ptos],
+            pto: vec![cfg.pto.damping; self.ptos],
             wave: WaveMoments {
                 amplitude: self.wave_amplitude.clone(),
                 period: excitation.forcing_period(cfg.t0),

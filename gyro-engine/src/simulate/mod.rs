@@ -7,6 +7,9 @@
 //! y' = [ ε̇,  model.eps_ddot(ε, ε̇, excitation.motion(t), pto.c_pto(t)) ]
 //! ```
 //!
+//! for the linear damper; a PTO with another torque law τ_PTO(t, ε, ε̇) enters the same
+//! equations through its exact equivalent damping (`pto::law::eps_ddot`, docs/pto.md).
+//!
 //! [`run`] integrates it with the [`Solver`] a [`RunConfig`] names (DOP853 by default,
 //! or fixed-step RK4) and hands every accepted [`Step`] to an [`Observer`]: a closure,
 //! or a tuple of observers such as a [`GridSampler`] (the dense output on a fixed grid,
@@ -50,7 +53,8 @@ use crate::integrate::{
     Dop853, IntegrateError, Observer, Options, Outcome, Rk4, Solver, State, Step, System,
 };
 use crate::model::{EquationOfMotion, PlatformMotion};
-use crate::pto::{self, PtoLaw};
+use crate::pto::{self, Control, Pto};
+
 
 pub mod coordinate;
 pub mod tree;
@@ -120,21 +124,21 @@ pub struct RunConfig {
     pub t_end: f64,
     /// Initial state `[ε, ε̇]` at `t0` (rad, rad/s).
     pub y0: State,
-    /// The PTO damping law c_PTO(t).
-    pub pto: PtoLaw,
+    /// The PTO: its damping law c_PTO(t) and torque law.
+    pub pto: Pto,
     /// The integrator and its settings.
     pub integrator: Integrator,
 }
 
 impl RunConfig {
     /// A run over `[0, duration]` from rest (`ε = ε̇ = 0`) with DOP853 at the default
-    /// tolerances (`1e-9`).
-    pub fn new(duration: f64, pto: PtoLaw) -> Self {
+    /// tolerances (`1e-9`); `pto` a [`Pto`] or a damping law ([`PtoLaw`](crate::pto::PtoLaw)).
+    pub fn new(duration: f64, pto: impl Into<Pto>) -> Self {
         RunConfig {
             t0: 0.0,
             t_end: duration,
             y0: [0.0, 0.0],
-            pto,
+            pto: pto.into(),
             integrator: Integrator::default(),
         }
     }
@@ -164,8 +168,8 @@ pub struct Rhs<'a, M: ?Sized, E: ?Sized> {
     pub model: &'a M,
     /// The prescribed platform motion.
     pub excitation: &'a E,
-    /// The PTO damping law.
-    pub pto: PtoLaw,
+    /// The PTO.
+    pub pto: Pto,
 }
 
 impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> Rhs<'_, M, E> {
@@ -173,7 +177,7 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> Rhs<'_, M, E> {
     #[inline(always)]
     pub fn eps_ddot(&self, t: f64, y: &State) -> f64 {
         let motion = self.excitation.motion(t);
-        self.model.eps_ddot(y[0], y[1], &motion, self.pto.c_pto(t))
+        pto::law::eps_ddot(self.model, &self.pto, t, y[0], y[1], &motion)
     }
 }
 
@@ -227,7 +231,7 @@ pub struct Sample {
     pub eps: f64,
     /// Precession rate ε̇, rad/s.
     pub eps_dot: f64,
-    /// Absorbed power `c_PTO ε̇²`, W.
+    /// Absorbed power `−τ_PTO ε̇` (`c_PTO ε̇²` for the damper), W.
     pub power_w: f64,
     /// Platform angles `[δ, θ, ψ]` (roll, pitch, yaw), rad.
     pub angle: [f64; 3],
@@ -238,14 +242,14 @@ pub struct Sample {
 impl Sample {
     /// The row at `t` for state `y`, with the platform angles from `excitation` and the
     /// damping from `pto`.
-    pub fn new<E: Excitation + ?Sized>(t: f64, y: State, excitation: &E, pto: &PtoLaw) -> Self {
+    pub fn new<E: Excitation + ?Sized>(t: f64, y: State, excitation: &E, pto: &Pto) -> Self {
         let motion: PlatformMotion = excitation.motion(t);
         let c = pto.c_pto(t);
         Sample {
             t,
             eps: y[0],
             eps_dot: y[1],
-            power_w: pto::power(c, y[1]),
+            power_w: pto.power(t, y[0], y[1]),
             angle: motion.angle,
             c_pto: c,
         }
@@ -270,9 +274,13 @@ impl Sample {
 /// where ε̈ (the dense output's derivative) changes sign, located as the analysis's
 /// extremes are (Brent's method on the interpolant); with a ramped c_PTO it is evaluated
 /// at the extremes of ε̇ (the ramp is slow compared with ε̇).
+///
+/// Other torque laws: the spring–damper adds its spring's exact share `k Δ(ε²)/2` to the
+/// damper's; the clipped and Coulomb laws integrate `P = −τ ε̇` on the dense output (8-point
+/// Gauss–Legendre, as [`PtoMeter`](crate::pto::PtoMeter) does).
 #[derive(Clone, Debug)]
 pub struct PowerMeter {
-    pto: PtoLaw,
+    pto: Pto,
     /// Where in the state the coordinate's angle and rate are.
     angle: usize,
     rate: usize,
@@ -331,18 +339,18 @@ impl RateQuartic {
 }
 
 impl PowerMeter {
-    /// A meter for the PTO law of a run of one coordinate (state `[ε, ε̇]`).
-    pub fn new(pto: PtoLaw) -> Self {
-        Self::of_coordinate(pto, 0, 1)
+    /// A meter for the PTO of a run of one coordinate (state `[ε, ε̇]`).
+    pub fn new(pto: impl Into<Pto>) -> Self {
+        Self::of_coordinate(pto.into(), 0, 1)
     }
 
     /// A meter for the PTO on coordinate `i` of a run of `n` coordinates (state
     /// `[q, q̇]`: the angle at `i`, the rate at `n + i`).
-    pub fn for_coordinate(pto: PtoLaw, i: usize, n: usize) -> Self {
-        Self::of_coordinate(pto, i, n + i)
+    pub fn for_coordinate(pto: impl Into<Pto>, i: usize, n: usize) -> Self {
+        Self::of_coordinate(pto.into(), i, n + i)
     }
 
-    fn of_coordinate(pto: PtoLaw, angle: usize, rate: usize) -> Self {
+    fn of_coordinate(pto: Pto, angle: usize, rate: usize) -> Self {
         PowerMeter {
             pto,
             angle,
@@ -355,8 +363,8 @@ impl PowerMeter {
         }
     }
 
-    fn candidate(&mut self, t: f64, eps_dot: f64) {
-        let p = self.pto.power(t, eps_dot);
+    fn candidate(&mut self, t: f64, eps: f64, eps_dot: f64) {
+        let p = self.pto.power(t, eps, eps_dot);
         if p > self.max_w || self.t_max.is_nan() {
             self.max_w = p;
             self.t_max = t;
@@ -395,24 +403,51 @@ impl PowerMeter {
     }
 }
 
+impl PowerMeter {
+    /// The energy absorbed in one step, J.
+    fn step_energy<const N: usize>(&self, step: &Step<'_, N>) -> f64 {
+        let (t0, t1) = (step.t_old, step.t_new);
+        let (a, r) = (self.angle, self.rate);
+        let damper = |pto: &Pto| {
+            let rate = RateQuartic::new(step, a, r);
+            energy(|t| rate.at(t), t0, t1, |t| pto.c_pto(t))
+        };
+        match self.pto.control {
+            Control::Damper => damper(&self.pto),
+            // ∫ k ε ε̇ dt = k Δ(ε²)/2 exactly.
+            Control::SpringDamper { stiffness } => {
+                let (e0, e1) = (step.y_old[a], step.y_new[a]);
+                damper(&self.pto) + 0.5 * stiffness * (e1 - e0) * (e1 + e0)
+            }
+            _ => crate::analysis::power::gauss_legendre_8(
+                |t| {
+                    let y = step.dense(t);
+                    self.pto.power(t, y[a], y[r])
+                },
+                t0,
+                t1,
+            ),
+        }
+    }
+}
+
 impl<const N: usize> Observer<N> for PowerMeter {
     fn observe(&mut self, step: &Step<'_, N>) -> ControlFlow<()> {
         let (t0, t1) = (step.t_old, step.t_new);
         let r = self.rate;
         if self.t_first.is_none() {
             self.t_first = Some(t0);
-            self.candidate(t0, step.y_old[r]);
+            self.candidate(t0, step.y_old[self.angle], step.y_old[r]);
         }
         self.t_last = t1;
-        let rate = RateQuartic::new(step, self.angle, r);
-        let pto = self.pto;
-        self.energy_j += energy(|t| rate.at(t), t0, t1, |t| pto.c_pto(t));
-        self.candidate(t1, step.y_new[r]);
+        self.energy_j += self.step_energy(step);
+        self.candidate(t1, step.y_new[self.angle], step.y_new[r]);
         // An extreme of the rate inside the step: its derivative changes sign.
         let (a0, a1) = (step.f_old[r], step.f_new[r]);
         if a0 * a1 < 0.0 {
             let t = brent(|t| step.dense_derivative(t)[r], t0, t1, a0, a1);
-            self.candidate(t, step.dense(t)[r]);
+            let y = step.dense(t);
+            self.candidate(t, y[self.angle], y[r]);
         }
         ControlFlow::Continue(())
     }

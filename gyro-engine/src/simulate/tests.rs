@@ -9,6 +9,7 @@ use crate::equations::Equations;
 use crate::equations::ModelKind;
 use crate::excitation::Harmonic;
 use crate::integrate::{GridSampler, NoObserver};
+use crate::pto::PtoLaw;
 use model_spec::Spec;
 
 fn full_model() -> Equations {
@@ -300,7 +301,7 @@ fn power_meter_matches_a_fine_grid() {
     let (mut sum, mut n, mut max) = (0.0, 0u64, 0.0f64);
     let mut prev: Option<f64> = None;
     let mut grid = GridSampler::new(1e-3, |t, y: State| {
-        let p = cfg.pto.power(t, y[1]);
+        let p = cfg.pto.power(t, y[0], y[1]);
         // trapezoid rule on the 1 ms grid
         if let Some(q) = prev {
             sum += 0.5 * (p + q) * 1e-3;

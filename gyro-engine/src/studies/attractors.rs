@@ -331,7 +331,7 @@ fn converge<M: EquationOfMotion + Sync + ?Sized>(
                 t0: t,
                 t_end: t + extra,
                 y0: y,
-                pto: PtoLaw::Constant(c_pto),
+                pto: PtoLaw::Constant(c_pto).into(),
                 integrator: Integrator::Dop853(Options::with_tolerances(1e-10, 1e-10)),
             };
             y = crate::simulate::run(model, excitation, &cfg, &mut ())?.y;

@@ -490,7 +490,7 @@ fn starting_orbit(
             t0,
             t_end: t0 + k as f64 * c.period,
             y0: y,
-            pto: crate::pto::PtoLaw::Constant(c.c_pto),
+            pto: crate::pto::PtoLaw::Constant(c.c_pto).into(),
             integrator: crate::simulate::Integrator::Dop853(Options::with_tolerances(1e-10, 1e-10)),
         },
         &mut (),

@@ -36,6 +36,7 @@ pub mod hydro;
 pub mod outputs;
 pub mod power_map;
 pub mod progress;
+pub mod pto_law;
 pub mod regime;
 pub mod simulate;
 pub mod simulate_hull;

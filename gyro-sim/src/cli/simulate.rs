@@ -16,7 +16,7 @@ use gyro_engine::excitation::Excitation;
 use gyro_engine::integrate::{GridSampler, IntegrateError, Outcome, Solver, Step};
 use gyro_engine::model::EquationOfMotion;
 use gyro_engine::output::{ExcitationSummary, FinalState, Summary, write_sidecar};
-use gyro_engine::pto::PtoLaw;
+use gyro_engine::pto::{Control, Pto, PtoLaw, PtoMeter, PtoMetrics};
 use gyro_engine::simulate::{self, Integrator, PowerMeter, RunConfig, Sample};
 use gyro_plot::plot::PlotLabels;
 
@@ -28,6 +28,7 @@ use super::args::{
 use super::budget;
 use super::outputs::{Closed, Columns, RunOutputs};
 use super::progress::RunProgress;
+use super::pto_law::{ControlChoice, PtoLawArgs};
 use super::study::{check_output_path, check_stdout_conflict, is_stdout};
 
 /// The most CSV rows (or plot samples) one run may ask for.
@@ -44,6 +45,9 @@ pub struct SimulateArgs {
 
     #[command(flatten)]
     pub pto: PtoArgs,
+
+    #[command(flatten)]
+    pub pto_law: PtoLawArgs,
 
     /// Length of the run, s.
     #[arg(long, value_name = "S", default_value = "140", value_parser = num, allow_hyphen_values = true)]
@@ -149,6 +153,7 @@ pub struct Simulated {
 pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> {
     let checked = check_flags(args)?;
     let read = args.spec.read()?;
+    refuse_law_on_trees(args, &read)?;
     if super::simulate_hull::is_hull(&read.spec) {
         return super::simulate_hull::run(args, checked, read, keep);
     }
@@ -171,6 +176,18 @@ pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> 
         csv_renamed: report.csv_renamed,
         stdout_closed: report.stdout_closed,
     })
+}
+
+/// The torque laws run on one coordinate; a tree's or a hull's joints take the damper.
+fn refuse_law_on_trees(args: &SimulateArgs, read: &ReadSpec) -> Result<(), CliError> {
+    match args.pto_law.given() {
+        Some(flag) if !read.spec.is_single_gimbal() => Err(CliError::Usage(format!(
+            "{flag}: expected a single-gimbal spec (the torque laws run on one coordinate; \
+             a tree's joints take the damper, --c-pto), found {}, of several coordinates",
+            read.origin
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Where a run's results go, and what the run wrote.
@@ -250,6 +267,7 @@ pub struct CheckedFlags {
     pub eps_dot0: f64,
     pub integrator: Integrator,
     pub pto: PtoChoice,
+    pub control: ControlChoice,
     pub waves: PlatformMotionChoice,
     pub excitation: ExcitationSummary,
 }
@@ -274,6 +292,7 @@ fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
     let eps_dot0 = finite("--eps-dot0", &a.eps_dot0, "a finite rate in rad/s")?;
     let integrator = a.integrator.build()?;
     let pto = a.pto.validate()?;
+    let control = a.pto_law.validate()?;
     let (waves, excitation) = match prescribed_heading(a)? {
         Some(beta) => a.excitation.build_with_heading(duration, beta)?,
         None => a.excitation.build(duration)?,
@@ -320,6 +339,7 @@ fn check_flags(a: &SimulateArgs) -> Result<CheckedFlags, CliError> {
         eps_dot0,
         integrator,
         pto,
+        control,
         waves,
         excitation,
     })
@@ -334,11 +354,12 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: ReadSpec) -> Result<Plan, CliEr
         eps_dot0,
         integrator,
         pto,
+        control,
         waves,
         excitation,
     } = c;
     let loaded = read.one_coordinate(a.spec.model)?;
-    let pto = pto.law(&loaded.gimbal, duration);
+    let pto = Pto::new(pto.law(&loaded.gimbal, duration), control.or(Control::Damper));
     let run = RunConfig {
         t0: 0.0,
         t_end: duration,
@@ -367,6 +388,7 @@ struct Report {
     mean_w: f64,
     max_w: f64,
     energy_j: f64,
+    metrics: PtoMetrics,
     rows: u64,
     /// Whether the CSV went to a regular file (renamed into place): then it gets its
     /// provenance beside it.
@@ -381,7 +403,7 @@ struct Report {
 fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, CliError> {
     let started = Instant::now();
     let run = plan.run;
-    let pto: PtoLaw = run.pto;
+    let pto: Pto = run.pto;
     let mut outputs = RunOutputs::open(
         plan.out.as_deref(),
         plan.plot.as_deref(),
@@ -390,6 +412,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         keep,
     )?;
     let mut meter = PowerMeter::new(pto);
+    let mut metrics = PtoMeter::new(pto);
     let mut progress = RunProgress::new(plan.quiet, run.t0, run.t_end);
     let mut ticks = |step: &Step<'_>| {
         progress.tick(step.t_new);
@@ -405,7 +428,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         &plan.equations,
         waves,
         &run,
-        &mut (&mut meter, &mut ticks, &mut grid),
+        &mut (&mut meter, &mut metrics, &mut ticks, &mut grid),
     );
     progress.finish();
     let end = result.map_err(run_failed)?;
@@ -423,6 +446,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         mean_w: meter.mean_w(),
         max_w: meter.max_w(),
         energy_j: meter.energy_j(),
+        metrics: metrics.metrics(),
         rows,
         csv_renamed,
         wall_time_s: started.elapsed().as_secs_f64(),
@@ -460,11 +484,28 @@ pub(super) fn excitation_text(e: &ExcitationSummary) -> String {
     }
 }
 
-fn pto_text(pto: &PtoLaw, c_f: f64) -> String {
-    match pto {
+fn pto_text(pto: &Pto, c_f: f64) -> String {
+    let damping = match pto.damping {
         PtoLaw::Constant(c) => format!("c_PTO = {c} N m s/rad, c_f = {c_f}"),
         PtoLaw::Ramp { c0, c1, .. } => {
             format!("c_PTO ramp {c0} → {c1} N m s/rad, c_f = {c_f}")
+        }
+    };
+    match pto.control {
+        Control::Damper => damping,
+        Control::SpringDamper { stiffness } => {
+            format!("spring-damper, {damping}, k_PTO = {stiffness} N m/rad")
+        }
+        Control::Saturated {
+            stiffness,
+            max_torque,
+        } => format!("saturated, {damping}, k_PTO = {stiffness} N m/rad, τ_max = {max_torque} N m"),
+        Control::Rated {
+            stiffness,
+            max_power,
+        } => format!("rated, {damping}, k_PTO = {stiffness} N m/rad, P_max = {max_power} W"),
+        Control::Coulomb { torque, rate_scale } => {
+            format!("coulomb, {damping}, τ_C = {torque} N m, ω_C = {rate_scale} rad/s")
         }
     }
 }
@@ -535,6 +576,7 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
         provenance: plan.provenance.clone(),
         coordinates: None,
         max_reaction_nm: None,
+        pto_metrics: Some(r.metrics),
     }
 }
 
@@ -564,10 +606,26 @@ fn human(plan: &Plan, s: &Summary) -> String {
             short(s.final_state.eps_dot)
         ),
         format!(
-            "  power       mean {} W, max {} W (absorbed, c_PTO ε̇²)",
+            "  power       mean {} W, max {} W (absorbed, −τ_PTO ε̇)",
             short(s.mean_power_w),
             short(s.max_power_w)
         ),
+        metrics_text(s.pto_metrics.as_ref()),
     ]
     .join("\n")
+}
+
+fn metrics_text(m: Option<&PtoMetrics>) -> String {
+    let Some(m) = m else {
+        return String::new();
+    };
+    format!(
+        "  PTO law     {}: peak/mean {}, torque RMS {} N m, peak {} N m, reactive fraction {}, max dε/dt {} rad/s",
+        m.law,
+        short(m.peak_to_mean),
+        short(m.rms_torque_nm),
+        short(m.peak_torque_nm),
+        short(m.reactive_fraction),
+        short(m.max_eps_dot)
+    )
 }

@@ -503,6 +503,7 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
         provenance: Provenance::of_this_process(p.source.clone(), p.model.name(), r.flavour),
         coordinates: Some(coordinates),
         max_reaction_nm: None,
+        pto_metrics: None,
     }
 }
 

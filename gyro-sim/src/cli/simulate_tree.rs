@@ -703,6 +703,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         provenance: super::provenance(p.source.clone(), p.model.name(), r.flavour),
         coordinates: Some(coordinates),
         max_reaction_nm: Some(r.max_reaction_nm),
+        pto_metrics: None,
     }
 }
 

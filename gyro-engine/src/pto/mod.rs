@@ -1,6 +1,14 @@
 //! The power take-off (PTO): its damping law c_PTO(t) on the precession axis and the power it
-//! absorbs, `P = c_PTO ε̇²` (docs/analyses.md §7). The PTO torque is `−c_PTO ε̇`; friction c_f belongs
-//! to the model, not here.
+//! absorbs, `P = c_PTO ε̇²` (docs/analyses.md §7); the torque laws beyond the damper
+//! (spring–damper, saturated, rated, Coulomb: [`law`], docs/pto.md) and the metrics of a
+//! run's PTO ([`metrics`]). The damper's torque is `−c_PTO ε̇`; friction c_f belongs to the
+//! model, not here.
+
+pub mod law;
+pub mod metrics;
+
+pub use law::{Control, Pto};
+pub use metrics::{PtoMeter, PtoMetrics};
 
 /// The PTO damping c_PTO (N m s/rad) as a function of time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,6 +55,9 @@ impl PtoLaw {
 pub fn power(c: f64, eps_dot: f64) -> f64 {
     c * eps_dot * eps_dot
 }
+
+#[cfg(test)]
+mod law_tests;
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,293 @@
+//! The PTO torque-law flags (`--pto-law` and its parameters, docs/cli.md §3), checked
+//! into the engine's [`Control`] before any file is read.
+
+use clap::{Args, ValueEnum};
+use gyro_engine::pto::Control;
+
+use super::CliError;
+use super::args::{Num, num};
+
+/// The smoothing rate ω_C of the Coulomb law when `--coulomb-rate` is not given, rad/s:
+/// a thousandth of the paper's precession rates (about 1 rad/s).
+pub const DEFAULT_COULOMB_RATE: f64 = 1e-3;
+
+/// `--pto-law` choices (the names of [`Control::name`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LawArg {
+    /// τ = −c ε̇ (the linear damper).
+    Damper,
+    /// τ = −c ε̇ − k ε (reactive; needs --k-pto).
+    SpringDamper,
+    /// The spring–damper clipped to |τ| ≤ --max-torque.
+    Saturated,
+    /// The spring–damper scaled to |τ ε̇| ≤ --max-power.
+    Rated,
+    /// τ = −c ε̇ − τ_C tanh(ε̇/ω_C) (needs --coulomb-torque).
+    Coulomb,
+}
+
+/// The PTO's torque law.
+#[derive(Debug, Args, Default)]
+pub struct PtoLawArgs {
+    /// The PTO torque law [default: the spec's, else damper] (docs/pto.md).
+    #[arg(long, value_enum)]
+    pub pto_law: Option<LawArg>,
+
+    /// PTO stiffness k_PTO, N m/rad, any sign (spring-damper, saturated, rated) [default:
+    /// the spec's, else 0].
+    #[arg(long, value_name = "K", value_parser = num, allow_hyphen_values = true)]
+    pub k_pto: Option<Num>,
+
+    /// Torque limit τ_max of `saturated`, N m, > 0.
+    #[arg(long, value_name = "NM", value_parser = num, allow_hyphen_values = true)]
+    pub max_torque: Option<Num>,
+
+    /// Power rating P_max of `rated`, W, > 0.
+    #[arg(long, value_name = "W", value_parser = num, allow_hyphen_values = true)]
+    pub max_power: Option<Num>,
+
+    /// Coulomb torque τ_C of `coulomb`, N m, > 0.
+    #[arg(long, value_name = "NM", value_parser = num, allow_hyphen_values = true)]
+    pub coulomb_torque: Option<Num>,
+
+    /// The rate ω_C over which `coulomb` smooths its sign, rad/s, > 0 [default: 1e-3].
+    #[arg(long, value_name = "RAD_S", value_parser = num, allow_hyphen_values = true)]
+    pub coulomb_rate: Option<Num>,
+}
+
+/// A checked torque-law choice, before the spec is known.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlChoice {
+    /// No law flag: the spec's law (the damper when it has none).
+    FromSpec,
+    /// The law of the flags.
+    Given(Control),
+}
+
+impl ControlChoice {
+    /// The law, with the spec's as the default.
+    pub fn or(self, spec: Control) -> Control {
+        match self {
+            ControlChoice::FromSpec => spec,
+            ControlChoice::Given(c) => c,
+        }
+    }
+}
+
+impl PtoLawArgs {
+    /// The first law flag given, if any (for the commands and specs that refuse them).
+    pub fn given(&self) -> Option<&'static str> {
+        if self.pto_law.is_some() {
+            return Some("--pto-law");
+        }
+        self.parameters()
+            .into_iter()
+            .find_map(|(flag, n)| n.map(|_| flag))
+    }
+
+    fn parameters(&self) -> [(&'static str, Option<&Num>); 5] {
+        [
+            ("--k-pto", self.k_pto.as_ref()),
+            ("--max-torque", self.max_torque.as_ref()),
+            ("--max-power", self.max_power.as_ref()),
+            ("--coulomb-torque", self.coulomb_torque.as_ref()),
+            ("--coulomb-rate", self.coulomb_rate.as_ref()),
+        ]
+    }
+
+    /// Checks the values and that each parameter belongs to the law: a parameter without
+    /// `--pto-law`, or one the law does not take, is a usage error naming it.
+    pub fn validate(&self) -> Result<ControlChoice, CliError> {
+        let Some(law) = self.pto_law else {
+            return match self.given() {
+                None => Ok(ControlChoice::FromSpec),
+                Some(flag) => Err(CliError::flag(
+                    flag,
+                    "--pto-law naming the law it belongs to",
+                    "no --pto-law",
+                )),
+            };
+        };
+        let takes: &[&str] = match law {
+            LawArg::Damper => &[],
+            LawArg::SpringDamper => &["--k-pto"],
+            LawArg::Saturated => &["--k-pto", "--max-torque"],
+            LawArg::Rated => &["--k-pto", "--max-power"],
+            LawArg::Coulomb => &["--coulomb-torque", "--coulomb-rate"],
+        };
+        let name = Control::from(law).name();
+        for (flag, n) in self.parameters() {
+            if n.is_some() && !takes.contains(&flag) {
+                return Err(CliError::flag(
+                    flag,
+                    &format!("only the parameters of --pto-law {name}"),
+                    &format!("{flag} with --pto-law {name}"),
+                ));
+            }
+        }
+        let stiffness = match &self.k_pto {
+            Some(n) => finite("--k-pto", n, "a finite stiffness (N m/rad)")?,
+            None => 0.0,
+        };
+        let control = match law {
+            LawArg::Damper => Control::Damper,
+            LawArg::SpringDamper => Control::SpringDamper {
+                stiffness: required("--k-pto", name, self.k_pto.as_ref(), |n| {
+                    finite("--k-pto", n, "a finite stiffness (N m/rad)")
+                })?,
+            },
+            LawArg::Saturated => Control::Saturated {
+                stiffness,
+                max_torque: required("--max-torque", name, self.max_torque.as_ref(), |n| {
+                    positive("--max-torque", n, "a torque > 0 (N m)")
+                })?,
+            },
+            LawArg::Rated => Control::Rated {
+                stiffness,
+                max_power: required("--max-power", name, self.max_power.as_ref(), |n| {
+                    positive("--max-power", n, "a power > 0 (W)")
+                })?,
+            },
+            LawArg::Coulomb => Control::Coulomb {
+                torque: required(
+                    "--coulomb-torque",
+                    name,
+                    self.coulomb_torque.as_ref(),
+                    |n| positive("--coulomb-torque", n, "a torque > 0 (N m)"),
+                )?,
+                rate_scale: match &self.coulomb_rate {
+                    Some(n) => positive("--coulomb-rate", n, "a rate > 0 (rad/s)")?,
+                    None => DEFAULT_COULOMB_RATE,
+                },
+            },
+        };
+        Ok(ControlChoice::Given(control))
+    }
+}
+
+impl From<LawArg> for Control {
+    /// The law with placeholder parameters (for its name).
+    fn from(law: LawArg) -> Control {
+        match law {
+            LawArg::Damper => Control::Damper,
+            LawArg::SpringDamper => Control::SpringDamper { stiffness: 0.0 },
+            LawArg::Saturated => Control::Saturated {
+                stiffness: 0.0,
+                max_torque: 1.0,
+            },
+            LawArg::Rated => Control::Rated {
+                stiffness: 0.0,
+                max_power: 1.0,
+            },
+            LawArg::Coulomb => Control::Coulomb {
+                torque: 1.0,
+                rate_scale: 1.0,
+            },
+        }
+    }
+}
+
+fn required(
+    flag: &str,
+    law: &str,
+    n: Option<&Num>,
+    check: impl FnOnce(&Num) -> Result<f64, CliError>,
+) -> Result<f64, CliError> {
+    match n {
+        Some(n) => check(n),
+        None => Err(CliError::Usage(format!(
+            "{flag}: expected a value with --pto-law {law}, found none"
+        ))),
+    }
+}
+
+fn finite(flag: &str, n: &Num, expected: &str) -> Result<f64, CliError> {
+    if n.value.is_finite() {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(flag, expected, &n.text))
+    }
+}
+
+fn positive(flag: &str, n: &Num, expected: &str) -> Result<f64, CliError> {
+    if n.value.is_finite() && n.value > 0.0 {
+        Ok(n.value)
+    } else {
+        Err(CliError::flag(flag, expected, &n.text))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn n(s: &str) -> Option<Num> {
+        Some(num(s).unwrap())
+    }
+
+    #[test]
+    fn laws_and_their_parameters() {
+        let a = PtoLawArgs {
+            pto_law: Some(LawArg::Saturated),
+            k_pto: n("-2e4"),
+            max_torque: n("5000"),
+            ..PtoLawArgs::default()
+        };
+        assert_eq!(
+            a.validate().unwrap(),
+            ControlChoice::Given(Control::Saturated {
+                stiffness: -2e4,
+                max_torque: 5000.0
+            })
+        );
+        let c = PtoLawArgs {
+            pto_law: Some(LawArg::Coulomb),
+            coulomb_torque: n("300"),
+            ..PtoLawArgs::default()
+        };
+        assert_eq!(
+            c.validate().unwrap(),
+            ControlChoice::Given(Control::Coulomb {
+                torque: 300.0,
+                rate_scale: DEFAULT_COULOMB_RATE
+            })
+        );
+        assert_eq!(
+            PtoLawArgs::default().validate().unwrap(),
+            ControlChoice::FromSpec
+        );
+    }
+
+    #[test]
+    fn bad_combinations_name_the_flag() {
+        let err = |a: PtoLawArgs| match a.validate().unwrap_err() {
+            CliError::Usage(m) => m,
+            CliError::Run(m) => panic!("a usage error expected, found a run error: {m}"),
+        };
+        let e = err(PtoLawArgs {
+            k_pto: n("1"),
+            ..PtoLawArgs::default()
+        });
+        assert!(e.starts_with("--k-pto: expected --pto-law"), "{e}");
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Damper),
+            max_power: n("1"),
+            ..PtoLawArgs::default()
+        });
+        assert!(e.contains("--max-power with --pto-law damper"), "{e}");
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::SpringDamper),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(
+            e,
+            "--k-pto: expected a value with --pto-law spring-damper, found none"
+        );
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Saturated),
+            max_torque: n("-1"),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(e, "--max-torque: expected a torque > 0 (N m), found -1");
+    }
+}
