@@ -320,6 +320,22 @@ pub enum SpecErrorKind {
     )]
     MixedJointForms { legacy: &'static str },
 
+    /// A PTO law without a parameter it needs (`[joint.pto]`, legacy `[pto]`).
+    #[error("expected field `{field}` for the PTO law \"{law}\", found no such field")]
+    LawParameterMissing {
+        law: &'static str,
+        field: &'static str,
+    },
+
+    /// A parameter the PTO law does not take.
+    #[error("expected only the parameters of the PTO law \"{law}\" ({}), found `{field}`",
+        law_fields(.takes))]
+    LawParameterUnused {
+        law: &'static str,
+        field: &'static str,
+        takes: &'static [&'static str],
+    },
+
     /// One legacy section without the other.
     #[error(
         "expected [{missing}] with [{found}] (the legacy one-joint form needs both; or \
@@ -425,4 +441,13 @@ fn name_suggestion(s: &Option<String>) -> String {
 
 fn snippet_suffix(s: &Option<String>) -> String {
     s.as_ref().map(|s| format!(" at `{s}`")).unwrap_or_default()
+}
+
+/// A law's parameter fields, or `none`.
+fn law_fields(takes: &[&str]) -> String {
+    if takes.is_empty() {
+        "none".to_owned()
+    } else {
+        backticked(takes)
+    }
 }

@@ -24,7 +24,8 @@ mod validate;
 pub use error::{QUOTE_CHARS, SpecError, SpecErrorKind};
 pub use location::Position;
 pub use spec::{
-    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, Rotation, Spec, Spin,
+    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, PtoControl, PtoLawKind,
+    Rotation, Spec, Spin,
 };
 pub use tree::{Coordinate, CoordinateKind, Frame, NotSingleGimbal, PLATFORM_FRAME};
 

@@ -76,8 +76,10 @@ pub(crate) struct Spans {
 }
 
 /// `joint[0]`'s fields and where the legacy form has them, longest first.
-const LEGACY: [(&str, &str); 6] = [
+const LEGACY: [(&str, &str); 7] = [
     ("joint[0].friction", "pto.friction"),
+    // The torque law's fields sit in `[pto]` itself.
+    ("joint[0].pto", "pto"),
     ("joint[0].damping", "pto.damping"),
     ("joint[0].offset", "gimbal.r0"),
     ("joint[0].axis", "gimbal.axis"),

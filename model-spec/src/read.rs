@@ -14,7 +14,8 @@ use toml::de::{DeTable, DeValue};
 use crate::error::{SpecError, SpecErrorKind, excerpt};
 use crate::location::{LineIndex, Spans};
 use crate::spec::{
-    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, Rotation, Spec, Spin,
+    Body, EulerSequence, Hull, HullHydro, Joint, ModelSection, Platform, PtoControl, PtoLawKind,
+    Rotation, Spec, Spin,
 };
 use crate::tree::PLATFORM_FRAME;
 
@@ -42,10 +43,28 @@ const HYDRO: &[&str] = &[
     "hst_weight_cog_z",
 ];
 const JOINT: &[&str] = &[
-    "name", "parent", "axis", "offset", "friction", "damping", "locked",
+    "name", "parent", "axis", "offset", "friction", "damping", "locked", "pto",
 ];
 const GIMBAL: &[&str] = &["axis", "r0"];
-const PTO: &[&str] = &["friction", "damping"];
+const PTO: &[&str] = &[
+    "friction",
+    "damping",
+    "law",
+    "stiffness",
+    "max_torque",
+    "max_power",
+    "coulomb_torque",
+    "coulomb_rate",
+];
+/// `[joint.pto]`: the torque law and its parameters.
+const PTO_LAW: &[&str] = &[
+    "law",
+    "stiffness",
+    "max_torque",
+    "max_power",
+    "coulomb_torque",
+    "coulomb_rate",
+];
 const BODY: &[&str] = &["name", "frame", "mass", "inertia", "offset", "spin"];
 const SPIN: &[&str] = &["axis", "rate"];
 
@@ -288,6 +307,11 @@ impl<'s> Reader<'s> {
         };
         self.each_table(items, "joint", JOINT, |r, t, path, span| {
             let locked = r.optional(t, path, "locked", Reader::boolean);
+            let pto_path = join(path, "pto");
+            let control = t.get("pto").and_then(|v| {
+                let table = r.table(v, &pto_path, PTO_LAW)?;
+                Some(r.pto_control(table, &pto_path, v.span()))
+            });
             Joint {
                 name: r.required(t, &span, path, "name", A_STRING, Reader::string),
                 parent: r.required(t, &span, path, "parent", A_STRING, Reader::string),
@@ -296,8 +320,45 @@ impl<'s> Reader<'s> {
                 friction: r.required(t, &span, path, "friction", A_NUMBER, Reader::number),
                 damping: r.required(t, &span, path, "damping", A_NUMBER, Reader::number),
                 locked: locked.unwrap_or(false),
+                control,
             }
         })
+    }
+
+    /// A PTO's torque law from its table (`[joint.pto]`, or the legacy `[pto]` when it has
+    /// a `law`): the law is required there, each parameter optional here (validation
+    /// checks which the law takes).
+    fn pto_control(&mut self, t: &DeTable<'s>, path: &str, span: Range<usize>) -> PtoControl {
+        let law = self.required(t, &span, path, "law", A_STRING, Reader::pto_law);
+        let mut number = |key: &str| self.optional(t, path, key, Reader::number);
+        PtoControl {
+            law,
+            stiffness: number("stiffness"),
+            max_torque: number("max_torque"),
+            max_power: number("max_power"),
+            coulomb_torque: number("coulomb_torque"),
+            coulomb_rate: number("coulomb_rate"),
+        }
+    }
+
+    fn pto_law(&mut self, value: &Value<'s>, path: &str) -> PtoLawKind {
+        match value.get_ref() {
+            DeValue::String(s) => match PtoLawKind::NAMES.iter().position(|n| n == s) {
+                Some(i) => PtoLawKind::ALL[i],
+                None => {
+                    let kind = SpecErrorKind::UnknownVariant {
+                        found: excerpt(s),
+                        expected: PtoLawKind::NAMES,
+                    };
+                    self.error(value.span(), path, kind);
+                    PtoLawKind::Damper
+                }
+            },
+            other => {
+                self.wrong_type(value.span(), path, A_STRING, other);
+                PtoLawKind::Damper
+            }
+        }
     }
 
     /// The items of the array of tables `[[key]]` that are tables (with the fields
@@ -332,6 +393,7 @@ impl<'s> Reader<'s> {
             friction: f64::NAN,
             damping: f64::NAN,
             locked: false,
+            control: None,
         };
         if let Some(v) = gimbal
             && let Some(t) = self.table(v, "gimbal", GIMBAL)
@@ -346,6 +408,10 @@ impl<'s> Reader<'s> {
             let span = v.span();
             joint.friction = self.required(t, &span, "pto", "friction", A_NUMBER, Reader::number);
             joint.damping = self.required(t, &span, "pto", "damping", A_NUMBER, Reader::number);
+            let has_law = PTO_LAW.iter().any(|k| t.get(*k).is_some());
+            if has_law {
+                joint.control = Some(self.pto_control(t, "pto", span));
+            }
         }
         let (found, missing, value) = match (gimbal, pto) {
             (Some(v), None) => ("gimbal", "pto", v),
@@ -642,6 +708,12 @@ impl Placeholder for [f64; 3] {
 impl Placeholder for String {
     fn placeholder() -> Self {
         String::new()
+    }
+}
+
+impl Placeholder for PtoLawKind {
+    fn placeholder() -> Self {
+        PtoLawKind::Damper
     }
 }
 

@@ -160,6 +160,94 @@ pub struct Joint {
     /// Held at its initial angle: then not a coordinate.
     #[serde(default, skip_serializing_if = "is_false")]
     pub locked: bool,
+    /// The PTO's torque law beyond the damper (`[joint.pto]`; in the legacy form, the
+    /// `law` and its parameters in `[pto]`); none is the linear damper. A runtime input,
+    /// like `damping` (docs/pto.md).
+    #[serde(default, rename = "pto", skip_serializing_if = "Option::is_none")]
+    pub control: Option<PtoControl>,
+}
+
+/// The PTO torque laws (docs/pto.md §1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PtoLawKind {
+    /// τ = −c ε̇.
+    Damper,
+    /// τ = −c ε̇ − k ε.
+    SpringDamper,
+    /// The spring–damper clipped to |τ| ≤ τ_max.
+    Saturated,
+    /// The spring–damper scaled to |τ ε̇| ≤ P_max.
+    Rated,
+    /// τ = −c ε̇ − τ_C tanh(ε̇/ω_C).
+    Coulomb,
+}
+
+impl PtoLawKind {
+    /// Every law, as the spec spells it.
+    pub const NAMES: &'static [&'static str] =
+        &["damper", "spring-damper", "saturated", "rated", "coulomb"];
+    /// Every law, in the order of [`NAMES`](Self::NAMES).
+    pub const ALL: [PtoLawKind; 5] = [
+        PtoLawKind::Damper,
+        PtoLawKind::SpringDamper,
+        PtoLawKind::Saturated,
+        PtoLawKind::Rated,
+        PtoLawKind::Coulomb,
+    ];
+
+    /// The law's name in a spec.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[Self::ALL.iter().position(|&k| k == self).unwrap_or(0)]
+    }
+
+    /// The fields the law needs, and those it may have.
+    pub fn fields(self) -> (&'static [&'static str], &'static [&'static str]) {
+        match self {
+            PtoLawKind::Damper => (&[], &[]),
+            PtoLawKind::SpringDamper => (&["stiffness"], &["stiffness"]),
+            PtoLawKind::Saturated => (&["max_torque"], &["stiffness", "max_torque"]),
+            PtoLawKind::Rated => (&["max_power"], &["stiffness", "max_power"]),
+            PtoLawKind::Coulomb => (&["coulomb_torque"], &["coulomb_torque", "coulomb_rate"]),
+        }
+    }
+}
+
+/// A joint's PTO torque law and its parameters (those the law does not take are refused
+/// by validation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PtoControl {
+    /// The law.
+    pub law: PtoLawKind,
+    /// k_PTO, N m/rad, any sign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// τ_max, N m, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_torque: Option<f64>,
+    /// P_max, W, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_power: Option<f64>,
+    /// τ_C, N m, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb_torque: Option<f64>,
+    /// ω_C, rad/s, > 0 (the engine's default when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb_rate: Option<f64>,
+}
+
+impl PtoControl {
+    /// Each parameter field's name and value.
+    pub fn parameters(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            ("stiffness", self.stiffness),
+            ("max_torque", self.max_torque),
+            ("max_power", self.max_power),
+            ("coulomb_torque", self.coulomb_torque),
+            ("coulomb_rate", self.coulomb_rate),
+        ]
+    }
 }
 
 fn is_false(b: &bool) -> bool {

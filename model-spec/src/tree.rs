@@ -246,6 +246,7 @@ mod tests {
             friction: 0.0,
             damping: 0.0,
             locked: false,
+            control: None,
         }
     }
 

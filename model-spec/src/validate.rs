@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use crate::error::{QUOTE_CHARS, SpecError, SpecErrorKind, excerpt};
 use crate::location::Spans;
 use crate::read::Pending;
-use crate::spec::{Body, Hull, HullHydro, Joint, Spec};
+use crate::spec::{Body, Hull, HullHydro, Joint, PtoControl, Spec};
 use crate::tree::{Frame, PLATFORM_FRAME};
 
 /// How far from 1 an axis length, or from exact axisymmetry an inertia, may be: loose
@@ -383,6 +383,35 @@ impl Validator<'_> {
         self.lengths(&format!("{path}.offset"), &joint.offset);
         self.non_negative(&format!("{path}.friction"), joint.friction, &FRICTION);
         self.non_negative(&format!("{path}.damping"), joint.damping, &DAMPING);
+        if let Some(c) = &joint.control {
+            self.pto_control(&format!("{path}.pto"), c);
+        }
+    }
+
+    /// The law's needed parameters are there, the others not; stiffness finite (any
+    /// sign), the limits and the Coulomb torque and rate positive.
+    fn pto_control(&mut self, path: &str, c: &PtoControl) {
+        let law = c.law.name();
+        let (needs, takes) = c.law.fields();
+        for (field, value) in c.parameters() {
+            let at = format!("{path}.{field}");
+            match value {
+                None if needs.contains(&field) => {
+                    self.error(path, SpecErrorKind::LawParameterMissing { law, field });
+                }
+                None => {}
+                Some(_) if !takes.contains(&field) => {
+                    let kind = SpecErrorKind::LawParameterUnused { law, field, takes };
+                    self.error(&at, kind);
+                }
+                Some(x) if field == "stiffness" => {
+                    self.finite(&at, x);
+                }
+                Some(x) => {
+                    self.positive(&at, x);
+                }
+            }
+        }
     }
 
     fn body(&mut self, path: &str, body: &Body) {

@@ -3,7 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use model_spec::{
-    DEFAULT_SPEC_PATH, DEFAULT_SPEC_TOML, EulerSequence, Hull, Joint, Rotation, Spec, Spin,
+    DEFAULT_SPEC_PATH, DEFAULT_SPEC_TOML, EulerSequence, Hull, Joint, PtoControl, PtoLawKind,
+    Rotation, Spec, Spin,
 };
 
 fn specs_dir() -> PathBuf {
@@ -69,6 +70,7 @@ fn the_default_spec_holds_the_papers_table_1() {
             friction: 2000.0,
             damping: 0.0,
             locked: false,
+            control: None,
         }]
     );
     assert!(s.is_single_gimbal());
@@ -250,6 +252,18 @@ fn specs_round_trip_through_to_toml_string() {
     });
     tree.validate().unwrap();
     specs.push(tree);
+    // A PTO torque law (written as [joint.pto]).
+    let mut reactive = Spec::default_spec();
+    reactive.joint[0].control = Some(PtoControl {
+        law: PtoLawKind::Saturated,
+        stiffness: Some(-2.5e4),
+        max_torque: Some(8e3),
+        max_power: None,
+        coulomb_torque: None,
+        coulomb_rate: None,
+    });
+    reactive.validate().unwrap();
+    specs.push(reactive);
     for spec in specs {
         let text = spec.to_toml_string();
         let back =
@@ -276,4 +290,21 @@ fn no_prefix_or_single_deletion_of_the_default_spec_panics() {
         let deleted = format!("{}{}", &src[..i], &src[i + next..]);
         let _ = Spec::from_toml_str(&deleted, "deleted.toml");
     }
+}
+
+#[test]
+fn the_legacy_pto_table_carries_the_torque_law() {
+    let src = DEFAULT_SPEC_TOML.replacen(
+        "[pto]\n",
+        "[pto]\nlaw = \"spring-damper\"\nstiffness = -1.5e4\n",
+        1,
+    );
+    let spec = Spec::from_toml_str(&src, "law.toml").unwrap();
+    let c = spec.joint[0].control.as_ref().unwrap();
+    assert_eq!(
+        (c.law, c.stiffness),
+        (PtoLawKind::SpringDamper, Some(-1.5e4))
+    );
+    assert_eq!(c.law.name(), "spring-damper");
+    assert!(Spec::default_spec().joint[0].control.is_none());
 }

@@ -80,6 +80,7 @@ pub fn random_tree(rng: &mut Rng) -> Spec {
                 friction: rng.uniform(0.0, 3000.0),
                 damping: 0.0,
                 locked: j > 0 && rng.next_u64().is_multiple_of(5),
+                control: None,
             }
         })
         .collect();

@@ -77,6 +77,7 @@ fn spec(axis: [f64; 3], r0: [f64; 3], friction: f64, body: Vec<Body>) -> Spec {
             friction,
             damping: 0.0,
             locked: false,
+            control: None,
         }],
         body,
     }

@@ -54,7 +54,37 @@ pub enum Control {
     },
 }
 
+/// The smoothing rate ω_C of the Coulomb law when none is given, rad/s: a thousandth of
+/// the paper's precession rates (about 1 rad/s).
+pub const DEFAULT_COULOMB_RATE: f64 = 1e-3;
+
 impl Control {
+    /// The law a spec's joint names (`[joint.pto]`, legacy `[pto]`): the damper when it
+    /// names none. A validated spec has each parameter its law needs.
+    pub fn from_spec(control: Option<&model_spec::PtoControl>) -> Control {
+        use model_spec::PtoLawKind as K;
+        let Some(c) = control else {
+            return Control::Damper;
+        };
+        let stiffness = c.stiffness.unwrap_or(0.0);
+        match c.law {
+            K::Damper => Control::Damper,
+            K::SpringDamper => Control::SpringDamper { stiffness },
+            K::Saturated => Control::Saturated {
+                stiffness,
+                max_torque: c.max_torque.unwrap_or(f64::INFINITY),
+            },
+            K::Rated => Control::Rated {
+                stiffness,
+                max_power: c.max_power.unwrap_or(f64::INFINITY),
+            },
+            K::Coulomb => Control::Coulomb {
+                torque: c.coulomb_torque.unwrap_or(0.0),
+                rate_scale: c.coulomb_rate.unwrap_or(DEFAULT_COULOMB_RATE),
+            },
+        }
+    }
+
     /// The law's name, as `--pto-law` and the spec's `law` spell it.
     pub fn name(&self) -> &'static str {
         match self {
@@ -150,7 +180,11 @@ impl Pto {
             } => {
                 let tau = -c * eps_dot - stiffness * eps;
                 let p = (tau * eps_dot).abs();
-                if p > max_power { tau * (max_power / p) } else { tau }
+                if p > max_power {
+                    tau * (max_power / p)
+                } else {
+                    tau
+                }
             }
             Control::Coulomb { torque, rate_scale } => {
                 -c * eps_dot - torque * (eps_dot / rate_scale).tanh()
@@ -191,7 +225,8 @@ pub fn eps_ddot_with_torque<M: EquationOfMotion + ?Sized>(
     if c_eq.is_finite() {
         return model.eps_ddot(eps, eps_dot, motion, c_eq);
     }
-    let inverse_inertia = model.eps_ddot(eps, 1.0, motion, 0.0) - model.eps_ddot(eps, 1.0, motion, 1.0);
+    let inverse_inertia =
+        model.eps_ddot(eps, 1.0, motion, 0.0) - model.eps_ddot(eps, 1.0, motion, 1.0);
     model.eps_ddot(eps, eps_dot, motion, 0.0) + tau * inverse_inertia
 }
 
@@ -330,6 +365,27 @@ mod tests {
         assert!((pto.torque(0.0, 0.0, 0.1) + 40.0).abs() < 1e-9);
         assert!((pto.torque(0.0, 0.0, -0.1) - 40.0).abs() < 1e-9);
         assert!(pto.power(0.0, 0.0, -0.3) > 0.0 && pto.power(0.0, 0.0, 0.3) > 0.0);
+    }
+
+    #[test]
+    fn the_spec_names_the_law() {
+        let spec = model_spec::PtoControl {
+            law: model_spec::PtoLawKind::Rated,
+            stiffness: Some(-3.0),
+            max_torque: None,
+            max_power: Some(7.0),
+            coulomb_torque: None,
+            coulomb_rate: None,
+        };
+        assert_eq!(
+            Control::from_spec(Some(&spec)),
+            Control::Rated {
+                stiffness: -3.0,
+                max_power: 7.0
+            }
+        );
+        assert_eq!(Control::from_spec(None), Control::Damper);
+        assert_eq!(Control::from_spec(Some(&spec)).name(), spec.law.name());
     }
 
     #[test]

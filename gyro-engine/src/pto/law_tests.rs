@@ -114,7 +114,10 @@ fn reactive_control_of_the_linear_model_reaches_the_conjugate_bound() {
     let damper = Pto::from(PtoLaw::Constant(z));
     let (passive, pm) = steady(&model, &waves, damper, Integrator::default(), 150.0, 20.0);
     let passive_claim = f * f / (4.0 * (osc.resistance + z));
-    assert!((passive / passive_claim - 1.0).abs() < 0.01, "{passive} vs {passive_claim}");
+    assert!(
+        (passive / passive_claim - 1.0).abs() < 0.01,
+        "{passive} vs {passive_claim}"
+    );
     assert!(passive < 0.99 * mean);
     assert_eq!(pm.reactive_fraction, 0.0);
 }

@@ -7,7 +7,7 @@
 pub mod law;
 pub mod metrics;
 
-pub use law::{Control, Pto};
+pub use law::{Control, DEFAULT_COULOMB_RATE, Pto};
 pub use metrics::{PtoMeter, PtoMetrics};
 
 /// The PTO damping c_PTO (N m s/rad) as a function of time.

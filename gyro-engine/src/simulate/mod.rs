@@ -55,7 +55,6 @@ use crate::integrate::{
 use crate::model::{EquationOfMotion, PlatformMotion};
 use crate::pto::{self, Control, Pto};
 
-
 pub mod coordinate;
 pub mod tree;
 

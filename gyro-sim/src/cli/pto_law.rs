@@ -2,14 +2,10 @@
 //! into the engine's [`Control`] before any file is read.
 
 use clap::{Args, ValueEnum};
-use gyro_engine::pto::Control;
+use gyro_engine::pto::{Control, DEFAULT_COULOMB_RATE};
 
 use super::CliError;
 use super::args::{Num, num};
-
-/// The smoothing rate ω_C of the Coulomb law when `--coulomb-rate` is not given, rad/s:
-/// a thousandth of the paper's precession rates (about 1 rad/s).
-pub const DEFAULT_COULOMB_RATE: f64 = 1e-3;
 
 /// `--pto-law` choices (the names of [`Control::name`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

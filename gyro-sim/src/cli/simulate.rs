@@ -186,7 +186,21 @@ fn refuse_law_on_trees(args: &SimulateArgs, read: &ReadSpec) -> Result<(), CliEr
              a tree's joints take the damper, --c-pto), found {}, of several coordinates",
             read.origin
         ))),
-        _ => Ok(()),
+        Some(_) => Ok(()),
+        None if read.spec.is_single_gimbal() => Ok(()),
+        None => match read.spec.joint.iter().position(|j| j.control.is_some()) {
+            Some(i) => Err(CliError::Usage(format!(
+                "{}: joint[{i}].pto: expected no torque law on a spec of several coordinates \
+                 (the laws run on one coordinate; a tree's joints take the damper), found law \
+                 \"{}\"",
+                read.origin,
+                read.spec.joint[i]
+                    .control
+                    .as_ref()
+                    .map_or("", |c| c.law.name())
+            ))),
+            None => Ok(()),
+        },
     }
 }
 
@@ -359,7 +373,10 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: ReadSpec) -> Result<Plan, CliEr
         excitation,
     } = c;
     let loaded = read.one_coordinate(a.spec.model)?;
-    let pto = Pto::new(pto.law(&loaded.gimbal, duration), control.or(Control::Damper));
+    let pto = Pto::new(
+        pto.law(&loaded.gimbal, duration),
+        control.or(Control::from_spec(loaded.gimbal.control.as_ref())),
+    );
     let run = RunConfig {
         t0: 0.0,
         t_end: duration,

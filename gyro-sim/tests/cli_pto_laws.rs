@@ -1,0 +1,179 @@
+//! `simulate --pto-law …`: the torque laws through the command line and the spec, their
+//! metrics in `--json`, and the usage errors of their flags.
+
+use std::fs;
+
+use serde_json::Value;
+
+mod common;
+use common::*;
+
+fn json(args: &[&str]) -> Value {
+    let mut all = vec!["simulate", "--duration", "30", "--period", "5", "--json"];
+    all.extend_from_slice(args);
+    let o = run(&all);
+    assert_eq!(o.code, 0, "{args:?}: {}", o.stderr);
+    serde_json::from_str(o.stdout.trim()).unwrap()
+}
+
+#[test]
+fn every_law_reports_its_metrics_with_both_integrators() {
+    let laws: &[&[&str]] = &[
+        &["--pto-law", "damper"],
+        &["--pto-law", "spring-damper", "--k-pto", "3e4"],
+        &[
+            "--pto-law",
+            "saturated",
+            "--k-pto",
+            "2e4",
+            "--max-torque",
+            "4000",
+        ],
+        &["--pto-law", "rated", "--max-power", "5000"],
+        &[
+            "--pto-law",
+            "coulomb",
+            "--coulomb-torque",
+            "1500",
+            "--coulomb-rate",
+            "0.01",
+        ],
+    ];
+    for law in laws {
+        for integrator in [
+            &["--integrator", "dop853"][..],
+            &["--integrator", "rk4", "--step", "1e-3"],
+        ] {
+            let mut args = vec!["--c-pto", "4000"];
+            args.extend_from_slice(law);
+            args.extend_from_slice(integrator);
+            let v = json(&args);
+            let m = &v["pto_metrics"];
+            assert_eq!(m["law"], law[1], "{args:?}");
+            let mean = m["mean_power_w"].as_f64().unwrap();
+            let summary_mean = v["mean_power_w"].as_f64().unwrap();
+            assert!(
+                (mean / summary_mean - 1.0).abs() < 1e-4,
+                "{args:?}: {mean} vs {summary_mean}"
+            );
+            let peak = m["peak_power_w"].as_f64().unwrap();
+            assert!((m["peak_to_mean"].as_f64().unwrap() - peak / mean).abs() < 1e-9 * peak / mean);
+            for key in ["rms_torque_nm", "peak_torque_nm", "max_eps_dot"] {
+                assert!(m[key].as_f64().unwrap() > 0.0, "{args:?}: {key}");
+            }
+            let reactive = m["reactive_fraction"].as_f64().unwrap();
+            match law[1] {
+                "spring-damper" | "saturated" => assert!(reactive > 0.0, "{args:?}"),
+                _ => assert_eq!(reactive, 0.0, "{args:?}"),
+            }
+            if law[1] == "saturated" {
+                assert!(m["peak_torque_nm"].as_f64().unwrap() <= 4000.0);
+            }
+            if law[1] == "rated" {
+                assert!(peak <= 5000.0 * (1.0 + 1e-12));
+            }
+        }
+    }
+}
+
+#[test]
+fn the_damper_by_default_and_the_spec_law_when_no_flag() {
+    let plain = json(&["--c-pto", "4000"]);
+    assert_eq!(plain["pto_metrics"]["law"], "damper");
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("reactive.toml");
+    let text = fs::read_to_string(workspace_file("model-spec/specs/horizontal-flywheel.toml"))
+        .unwrap()
+        .replacen(
+            "[pto]\n",
+            "[pto]\nlaw = \"spring-damper\"\nstiffness = 3e4\n",
+            1,
+        );
+    fs::write(&spec, text).unwrap();
+    let from_spec = json(&["--spec", s(&spec), "--c-pto", "4000"]);
+    let flags = json(&[
+        "--c-pto",
+        "4000",
+        "--pto-law",
+        "spring-damper",
+        "--k-pto",
+        "3e4",
+    ]);
+    assert_eq!(from_spec["pto_metrics"]["law"], "spring-damper");
+    assert_eq!(from_spec["mean_power_w"], flags["mean_power_w"]);
+    assert_ne!(from_spec["mean_power_w"], plain["mean_power_w"]);
+    // The flags override the spec's law.
+    let over = json(&["--spec", s(&spec), "--c-pto", "4000", "--pto-law", "damper"]);
+    assert_eq!(over["mean_power_w"], plain["mean_power_w"]);
+}
+
+#[test]
+fn bad_law_flags_exit_2_naming_the_flag() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--k-pto", "3"], "--k-pto", "no --pto-law"),
+        (
+            &["--pto-law", "damper", "--k-pto", "3"],
+            "--k-pto",
+            "--pto-law damper",
+        ),
+        (&["--pto-law", "spring-damper"], "--k-pto", "none"),
+        (
+            &["--pto-law", "spring-damper", "--k-pto", "nan"],
+            "--k-pto",
+            "nan",
+        ),
+        (
+            &["--pto-law", "saturated", "--max-torque", "0"],
+            "--max-torque",
+            "0",
+        ),
+        (
+            &["--pto-law", "rated", "--max-power", "-5"],
+            "--max-power",
+            "-5",
+        ),
+        (
+            &[
+                "--pto-law",
+                "coulomb",
+                "--coulomb-torque",
+                "1",
+                "--coulomb-rate",
+                "0",
+            ],
+            "--coulomb-rate",
+            "0",
+        ),
+        (
+            &[
+                "--pto-law",
+                "rated",
+                "--max-torque",
+                "1",
+                "--max-power",
+                "1",
+            ],
+            "--max-torque",
+            "--pto-law rated",
+        ),
+    ];
+    for (args, flag, value) in cases {
+        let mut all = vec!["simulate", "--duration", "1"];
+        all.extend_from_slice(args);
+        assert_usage_error(&run(&all), args, flag, value);
+    }
+    let o = run(&[
+        "simulate",
+        "--spec",
+        s(&workspace_file("model-spec/specs/twin-gyro.toml")),
+        "--pto-law",
+        "damper",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr
+            .contains("--pto-law: expected a single-gimbal spec"),
+        "{}",
+        o.stderr
+    );
+}
