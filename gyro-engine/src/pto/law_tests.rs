@@ -15,14 +15,14 @@ use model_spec::Spec;
 /// The default spec's linear model as the single-DoF oscillator it is,
 /// `I ε̈ + (R + c) ε̇ + s ε = g I θ̇(t)` under pitch alone, its coefficients read off the
 /// generated equation (it is affine in each input): `(I, R, s, g)`.
-pub(super) struct Oscillator {
+pub(crate) struct Oscillator {
     pub inertia: f64,
     pub resistance: f64,
     pub stiffness: f64,
     pub pitch_rate_gain: f64,
 }
 
-pub(super) fn linear_model() -> Equations {
+pub(crate) fn linear_model() -> Equations {
     Equations::new(&Spec::default_spec(), "default", ModelKind::Linear).unwrap()
 }
 

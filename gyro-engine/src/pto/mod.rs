@@ -57,7 +57,7 @@ pub fn power(c: f64, eps_dot: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod law_tests;
+pub(crate) mod law_tests;
 
 #[cfg(test)]
 mod tests {

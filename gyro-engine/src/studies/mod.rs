@@ -13,6 +13,7 @@
 pub mod attractors;
 pub mod chirp_map;
 pub mod continuation;
+pub mod optimize;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;
@@ -24,6 +25,9 @@ pub use attractors::{
 };
 pub use chirp_map::{
     ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_map, chirp_response,
+};
+pub use optimize::{
+    Bound, Evaluation, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness, Variable, optimize,
 };
 pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
 pub use regime::{RegimeOptions, RegimeReport, regime};
@@ -46,6 +50,9 @@ pub enum StudyError {
     /// A continuation could not start or go on.
     #[error("continuation: {0}")]
     Continuation(String),
+    /// An optimisation could not start or go on.
+    #[error("{0}")]
+    Optimize(String),
     /// The run ended before the analysis window did.
     #[error("the run did not cover the analysis window [{t0}, {t1}] s")]
     NoWindow {

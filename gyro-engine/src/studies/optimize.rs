@@ -1,0 +1,412 @@
+//! Design optimisation: the largest mean absorbed power of one harmonic case over chosen
+//! variables within bounds (docs/pto.md §3, `gyro-sim optimize`).
+//!
+//! The variables are the PTO's damping c_PTO and stiffness k_PTO, the flywheel's spin
+//! rate and a scale of its inertia; the last two change the spec's numbers, which the
+//! generated equations' parametric flavour reads at run time (no regeneration). Each
+//! evaluation is a run from rest: `transient_periods` forcing periods discarded, the mean
+//! power of the next `window_periods` (the objective `mean-power`).
+//!
+//! The search is argmin's Nelder–Mead simplex. Why it: the objective is a time-domain
+//! run, with no gradient short of a variational run per variable, and it is only
+//! piecewise smooth (a fold or a period doubling makes it jump), which derivative-free
+//! direct search tolerates; there are two to four variables, where a simplex needs tens of
+//! evaluations, not the thousands of a particle swarm or CMA-ES population; and it is
+//! deterministic (no random seed), so a result repeats bit for bit. argmin is the
+//! maintained Rust optimisation framework (its `vec` backend: no matrix crate added).
+//! The bounds enter through the simplex's coordinates, each variable scaled to [0, 1] of
+//! its bounds: a vertex outside is evaluated at the nearest point inside plus a quadratic
+//! penalty, so the search never runs a model outside the bounds.
+
+use argmin::core::{CostFunction, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use serde::Serialize;
+
+use super::StudyError;
+use crate::equations::{Equations, ModelKind};
+use crate::excitation::Harmonic;
+use crate::integrate::NoObserver;
+use crate::pto::{Pto, PtoLaw};
+use crate::simulate::{self, Integrator, PowerMeter, RunConfig};
+use model_spec::Spec;
+
+/// A design variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Variable {
+    /// c_PTO, N m s/rad.
+    CPto,
+    /// k_PTO, N m/rad (makes the law a spring–damper, or sets a clipped law's spring).
+    KPto,
+    /// The spin rate of the spinning body (the flywheel), rad/s.
+    SpinRate,
+    /// A factor on the flywheel's three principal inertias (1 = the spec's).
+    InertiaScale,
+}
+
+impl Variable {
+    /// Every variable, in the order of [`NAMES`](Self::NAMES).
+    pub const ALL: [Variable; 4] = [
+        Variable::CPto,
+        Variable::KPto,
+        Variable::SpinRate,
+        Variable::InertiaScale,
+    ];
+    /// The names `--vary` takes.
+    pub const NAMES: [&'static str; 4] = ["c_pto", "k_pto", "spin_rate", "inertia_scale"];
+
+    /// The variable's name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    /// The variable of a name.
+    pub fn from_name(name: &str) -> Option<Variable> {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| Self::ALL[i])
+    }
+
+}
+
+/// A variable and its bounds `[lo, hi]` (lo < hi).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Bound {
+    /// The variable.
+    pub variable: Variable,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+}
+
+impl Bound {
+    fn from_unit(&self, u: f64) -> f64 {
+        self.lo + u * (self.hi - self.lo)
+    }
+
+    fn to_unit(&self, x: f64) -> f64 {
+        (x - self.lo) / (self.hi - self.lo)
+    }
+}
+
+/// One harmonic case to optimise: the spec (its numbers the baseline of spin rate and
+/// inertia), the model, the forcing, the PTO whose law is kept, and the windows.
+#[derive(Clone, Debug)]
+pub struct OptimizeCase {
+    /// The spec (a single gimbal).
+    pub spec: Spec,
+    /// Its name in errors.
+    pub origin: String,
+    /// Which model.
+    pub kind: ModelKind,
+    /// The platform motion.
+    pub excitation: Harmonic,
+    /// The PTO at the start: its law, and c_PTO and k_PTO where they are not varied.
+    pub pto: Pto,
+    /// Forcing periods from rest discarded.
+    pub transient_periods: usize,
+    /// Forcing periods of the measured window.
+    pub window_periods: usize,
+    /// The integrator.
+    pub integrator: Integrator,
+}
+
+/// The search's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OptimizeOptions {
+    /// Most Nelder–Mead iterations.
+    pub max_iters: u64,
+    /// Stop when the standard deviation of the simplex's mean powers falls below this
+    /// fraction of the starting point's mean power.
+    pub tolerance: f64,
+    /// The relative perturbation of the robustness check (0.05: ± 5 %).
+    pub robustness_step: f64,
+}
+
+impl Default for OptimizeOptions {
+    fn default() -> Self {
+        OptimizeOptions {
+            max_iters: 200,
+            tolerance: 1e-10,
+            robustness_step: 0.05,
+        }
+    }
+}
+
+/// One evaluation of the objective.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// Its index, from 0, in the order made.
+    pub index: usize,
+    /// The variables' values (in the order of the bounds), after clamping to the bounds.
+    pub x: Vec<f64>,
+    /// The window's mean absorbed power, W (null when the run failed).
+    pub mean_power_w: Option<f64>,
+    /// Whether the search asked for a point outside the bounds (then penalised).
+    pub clamped: bool,
+    /// Why the run failed, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The mean power at a variable's value ± the robustness step.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Robustness {
+    /// The variable.
+    pub variable: &'static str,
+    /// Its value at the optimum × (1 − step) and × (1 + step).
+    pub x: [f64; 2],
+    /// The mean power there, W (null for a failed run).
+    pub mean_power_w: [Option<f64>; 2],
+    /// The mean power relative to the optimum's, − 1 (null for a failed run).
+    pub change: [Option<f64>; 2],
+}
+
+/// The optimum found and how it was found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OptimizeReport {
+    /// The variables, in order.
+    pub variables: Vec<&'static str>,
+    /// Their bounds.
+    pub bounds: Vec<[f64; 2]>,
+    /// The starting point.
+    pub start: Vec<f64>,
+    /// The best point found.
+    pub optimum: Vec<f64>,
+    /// Its mean power, W.
+    pub mean_power_w: f64,
+    /// Nelder–Mead iterations made.
+    pub iterations: u64,
+    /// Why the search stopped (argmin's words).
+    pub termination: String,
+    /// Every evaluation, in order.
+    pub evaluations: Vec<Evaluation>,
+    /// The power at ± the robustness step of each variable, the others at the optimum.
+    pub robustness: Vec<Robustness>,
+}
+
+/// Cost, in units of the starting point's power, of a run that failed.
+const FAILED_COST: f64 = 1e6;
+/// The penalty per unit² of the normalised distance outside the bounds, in units of the
+/// starting point's power.
+const OUTSIDE_PENALTY: f64 = 1e3;
+
+impl OptimizeCase {
+    /// The mean power of the window at the variables `x` (in the order of `bounds`).
+    ///
+    /// # Errors
+    /// The model's (a spec the equations cannot take) or the integration's.
+    pub fn mean_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        let mut pto = self.pto;
+        let mut spec: Option<Spec> = None;
+        for (b, &v) in bounds.iter().zip(x) {
+            match b.variable {
+                Variable::CPto => pto.damping = PtoLaw::Constant(v),
+                Variable::KPto => pto.control = pto.control.with_stiffness(v),
+                Variable::SpinRate | Variable::InertiaScale => {
+                    let s = spec.get_or_insert_with(|| self.spec.clone());
+                    apply(s, b.variable, v);
+                }
+            }
+        }
+        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let period = self.excitation.period();
+        let settle = self.transient_periods as f64 * period;
+        let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
+        let y = if settle > 0.0 {
+            simulate::run(&model, &self.excitation, &cfg, &mut NoObserver)?.y
+        } else {
+            cfg.y0
+        };
+        let window = RunConfig {
+            t0: settle,
+            t_end: settle + self.window_periods as f64 * period,
+            y0: y,
+            ..cfg
+        };
+        let mut meter = PowerMeter::new(pto);
+        simulate::run(&model, &self.excitation, &window, &mut meter)?;
+        Ok(meter.mean_w())
+    }
+
+    /// Whether a bound's variable can be changed on this spec (a spinning body for the
+    /// spin rate and the inertia scale).
+    pub fn has_flywheel(&self) -> bool {
+        flywheel(&self.spec).is_some()
+    }
+}
+
+/// The spinning body's index (the flywheel).
+fn flywheel(spec: &Spec) -> Option<usize> {
+    spec.body.iter().position(|b| b.spin.is_some())
+}
+
+/// Sets a spec number variable: the flywheel's spin rate, or its inertias × the scale
+/// (relative to the spec's own).
+fn apply(spec: &mut Spec, variable: Variable, value: f64) {
+    let Some(i) = flywheel(spec) else {
+        return;
+    };
+    let body = &mut spec.body[i];
+    match variable {
+        Variable::SpinRate => {
+            if let Some(s) = body.spin.as_mut() {
+                s.rate = value;
+            }
+        }
+        Variable::InertiaScale => body.inertia = body.inertia.map(|x| x * value),
+        Variable::CPto | Variable::KPto => {}
+    }
+}
+
+/// The objective as argmin sees it: the negated mean power, relative to the starting
+/// point's, of the point of the unit cube nearest to the vertex, plus the penalty.
+struct Problem<'a> {
+    case: &'a OptimizeCase,
+    bounds: &'a [Bound],
+    scale: f64,
+    log: &'a std::sync::Mutex<Vec<Evaluation>>,
+}
+
+impl Problem<'_> {
+    fn evaluate(&self, u: &[f64]) -> (Option<f64>, f64) {
+        let clamped: Vec<f64> = u.iter().map(|v| v.clamp(0.0, 1.0)).collect();
+        let outside: f64 = u.iter().zip(&clamped).map(|(a, b)| (a - b) * (a - b)).sum();
+        let x: Vec<f64> = self
+            .bounds
+            .iter()
+            .zip(&clamped)
+            .map(|(b, &v)| b.from_unit(v))
+            .collect();
+        let result = self.case.mean_power(self.bounds, &x);
+        let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+        let index = log.len();
+        let (power, error) = match result {
+            Ok(p) => (Some(p), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        log.push(Evaluation {
+            index,
+            x,
+            mean_power_w: power,
+            clamped: outside > 0.0,
+            error,
+        });
+        let cost = power.map_or(FAILED_COST, |p| -p / self.scale) + OUTSIDE_PENALTY * outside;
+        (power, cost)
+    }
+}
+
+impl CostFunction for Problem<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, u: &Self::Param) -> Result<f64, argmin::core::Error> {
+        Ok(self.evaluate(u).1)
+    }
+}
+
+/// Maximises the case's mean power over `bounds`' variables from `start` (each inside its
+/// bounds; the middle of the bounds when `None`).
+///
+/// # Errors
+/// A run at the starting point fails, or argmin reports an error.
+pub fn optimize(
+    case: &OptimizeCase,
+    bounds: &[Bound],
+    start: Option<&[f64]>,
+    options: &OptimizeOptions,
+) -> Result<OptimizeReport, StudyError> {
+    let n = bounds.len();
+    let start: Vec<f64> = match start {
+        Some(s) => s.to_vec(),
+        None => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
+    };
+    let p0 = case.mean_power(bounds, &start)?;
+    let log = std::sync::Mutex::new(Vec::new());
+    let problem = Problem {
+        case,
+        bounds,
+        scale: if p0.abs() > 0.0 { p0.abs() } else { 1.0 },
+        log: &log,
+    };
+    let u0: Vec<f64> = bounds.iter().zip(&start).map(|(b, &x)| b.to_unit(x)).collect();
+    // The initial simplex: the start and a step of a quarter of each range towards the
+    // middle (inside the bounds from any start).
+    let mut simplex = vec![u0.clone()];
+    for i in 0..n {
+        let mut v = u0.clone();
+        v[i] += if v[i] <= 0.5 { 0.25 } else { -0.25 };
+        simplex.push(v);
+    }
+    let solver = NelderMead::new(simplex)
+        .with_sd_tolerance(options.tolerance)
+        .map_err(|e| StudyError::Optimize(format!("Nelder–Mead: {e}")))?;
+    let result = Executor::new(problem, solver)
+        .configure(|s| s.max_iters(options.max_iters))
+        .run()
+        .map_err(|e| StudyError::Optimize(format!("Nelder–Mead: {e}")))?;
+    let state = result.state();
+    let iterations = state.get_iter();
+    let termination = state.get_termination_status().to_string();
+    drop(result);
+    let evaluations = log.into_inner().unwrap_or_else(|e| e.into_inner());
+    // The best evaluation made (the simplex's best vertex is one of them).
+    let best = evaluations
+        .iter()
+        .filter(|e| !e.clamped)
+        .filter_map(|e| e.mean_power_w.map(|p| (p, e)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let (mean_power_w, optimum) = match best {
+        Some((p, e)) if p >= p0 => (p, e.x.clone()),
+        _ => (p0, start.clone()),
+    };
+    let robustness = robustness(case, bounds, &optimum, mean_power_w, options.robustness_step);
+    Ok(OptimizeReport {
+        variables: bounds.iter().map(|b| b.variable.name()).collect(),
+        bounds: bounds.iter().map(|b| [b.lo, b.hi]).collect(),
+        start,
+        optimum,
+        mean_power_w,
+        iterations,
+        termination,
+        evaluations,
+        robustness,
+    })
+}
+
+/// The power at `optimum` with each variable in turn × (1 ± step).
+fn robustness(
+    case: &OptimizeCase,
+    bounds: &[Bound],
+    optimum: &[f64],
+    best: f64,
+    step: f64,
+) -> Vec<Robustness> {
+    bounds
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let at = |factor: f64| {
+                let mut x = optimum.to_vec();
+                x[i] *= factor;
+                (x[i], case.mean_power(bounds, &x).ok())
+            };
+            let (lo, plo) = at(1.0 - step);
+            let (hi, phi) = at(1.0 + step);
+            let change = |p: Option<f64>| p.map(|p| p / best - 1.0);
+            Robustness {
+                variable: b.variable.name(),
+                x: [lo, hi],
+                mean_power_w: [plo, phi],
+                change: [change(plo), change(phi)],
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;
