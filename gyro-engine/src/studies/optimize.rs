@@ -67,7 +67,6 @@ impl Variable {
             .position(|n| *n == name)
             .map(|i| Self::ALL[i])
     }
-
 }
 
 /// A variable and its bounds `[lo, hi]` (lo < hi).
@@ -333,7 +332,11 @@ pub fn optimize(
         scale: if p0.abs() > 0.0 { p0.abs() } else { 1.0 },
         log: &log,
     };
-    let u0: Vec<f64> = bounds.iter().zip(&start).map(|(b, &x)| b.to_unit(x)).collect();
+    let u0: Vec<f64> = bounds
+        .iter()
+        .zip(&start)
+        .map(|(b, &x)| b.to_unit(x))
+        .collect();
     // The initial simplex: the start and a step of a quarter of each range towards the
     // middle (inside the bounds from any start).
     let mut simplex = vec![u0.clone()];
@@ -364,7 +367,13 @@ pub fn optimize(
         Some((p, e)) if p >= p0 => (p, e.x.clone()),
         _ => (p0, start.clone()),
     };
-    let robustness = robustness(case, bounds, &optimum, mean_power_w, options.robustness_step);
+    let robustness = robustness(
+        case,
+        bounds,
+        &optimum,
+        mean_power_w,
+        options.robustness_step,
+    );
     Ok(OptimizeReport {
         variables: bounds.iter().map(|b| b.variable.name()).collect(),
         bounds: bounds.iter().map(|b| [b.lo, b.hi]).collect(),

@@ -33,6 +33,7 @@ pub mod continuation;
 pub mod csv_out;
 pub mod figures;
 pub mod hydro;
+pub mod optimize;
 pub mod outputs;
 pub mod power_map;
 pub mod progress;
@@ -118,6 +119,13 @@ pub enum Command {
     /// steps: Floquet multipliers at every point; folds, period doublings, branch points
     /// and Neimark–Sacker points located; the period-doubled branches followed.
     Continuation(Box<continuation::ContinuationArgs>),
+    /// Maximises the mean power of one harmonic case over design variables.
+    ///
+    /// Nelder–Mead over each --vary NAME:LO:HI (c_pto, k_pto, spin_rate, inertia_scale)
+    /// within its bounds; each evaluation a run from rest, --transient-periods discarded
+    /// and the mean power of --window-periods. Prints the optimum and the power at ± 5 %
+    /// of each variable; --evaluations writes every evaluation as JSON lines.
+    Optimize(Box<optimize::OptimizeArgs>),
     /// Regenerates the paper's figures (what `cargo xtask figures` runs).
     Figures(Box<figures::FiguresArgs>),
     /// Writes a study's cases as JSON lines, one independent case per line.
@@ -195,6 +203,7 @@ pub fn main() -> ExitCode {
         Command::Attractors(a) => attractors::main(&a),
         Command::Basins(a) => basins::main(&a),
         Command::Continuation(a) => continuation::main(&a),
+        Command::Optimize(a) => optimize::main(&a),
         Command::Figures(a) => figures::main(&a),
         Command::Cases(a) => cases::cases_main(&a),
         Command::RunCases(a) => cases::run_cases_main(&a),

@@ -3,8 +3,8 @@
 use std::f64::consts::TAU;
 
 use super::*;
-use crate::pto::law_tests::{Oscillator, linear_model};
 use crate::pto::Control;
+use crate::pto::law_tests::{Oscillator, linear_model};
 
 fn linear_case(control: Control) -> OptimizeCase {
     OptimizeCase {
@@ -48,7 +48,11 @@ fn finds_the_linear_models_optimal_damping() {
     for change in rb.change {
         assert!(change.unwrap() < 0.0, "{rb:?}");
     }
-    assert!(r.evaluations.iter().all(|e| e.x[0] >= 500.0 && e.x[0] <= 20000.0));
+    assert!(
+        r.evaluations
+            .iter()
+            .all(|e| e.x[0] >= 500.0 && e.x[0] <= 20000.0)
+    );
     assert!(r.evaluations.len() > 5);
 }
 

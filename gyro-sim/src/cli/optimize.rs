@@ -1,0 +1,408 @@
+//! `gyro-sim optimize`: the largest mean power of one harmonic case over chosen design
+//! variables within bounds (docs/cli.md §12, docs/pto.md §3). The search is the engine's
+//! ([`gyro_engine::studies::optimize`]); here the flags are checked into its case and
+//! bounds, and the optimum, the robustness and every evaluation are reported.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use gyro_engine::output::TempFile;
+use gyro_engine::pto::{Control, Pto, PtoLaw};
+use gyro_engine::simulate::Integrator;
+use gyro_engine::studies::{
+    Bound, OptimizeCase, OptimizeOptions, OptimizeReport, Variable, optimize,
+};
+use serde::Serialize;
+
+use super::CliError;
+use super::args::{HarmonicArgs, Num, SpecArgs, damping, num};
+use super::budget;
+use super::pto_law::PtoLawArgs;
+use super::study::{ReportArgs, ToleranceArgs, check_output_path, emit, emit_json, power, sig};
+
+/// `--objective` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    /// The mean absorbed power of the window after the transient, from rest.
+    MeanPower,
+}
+
+/// The flags of `gyro-sim optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub waves: HarmonicArgs,
+
+    /// A variable and its bounds, `NAME:LO:HI` or `NAME:LO:HI:START`, repeatable; NAME is
+    /// c_pto (N m s/rad), k_pto (N m/rad), spin_rate (rad/s, the flywheel's) or
+    /// inertia_scale (a factor on the flywheel's inertias) [START default: the middle].
+    #[arg(long, value_name = "NAME:LO:HI[:START]", required = true)]
+    pub vary: Vec<String>,
+
+    /// What to maximise.
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::MeanPower)]
+    pub objective: ObjectiveArg,
+
+    /// c_PTO where it is not varied, N m s/rad, ≥ 0 [default: the spec's pto.damping].
+    #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
+    pub c_pto: Option<Num>,
+
+    #[command(flatten)]
+    pub pto_law: PtoLawArgs,
+
+    /// Forcing periods integrated from rest and discarded before each window.
+    #[arg(long, value_name = "N", default_value_t = 60)]
+    pub transient_periods: usize,
+
+    /// Forcing periods whose mean power is the objective (24: the paper's average).
+    #[arg(long, value_name = "N", default_value_t = 24)]
+    pub window_periods: usize,
+
+    /// Most Nelder–Mead iterations (≥ 1).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub max_iters: u64,
+
+    /// Stop when the simplex's mean powers spread (standard deviation) less than this
+    /// fraction of the starting point's (> 0).
+    #[arg(long, value_name = "F", default_value = "1e-10", value_parser = num, allow_hyphen_values = true)]
+    pub tolerance: Num,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+
+    /// Write every evaluation as JSON lines (index, x, mean_power_w, clamped, error),
+    /// under a temporary name renamed when complete.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub evaluations: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+/// Checks one `--vary`.
+fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
+    let bad = |why: &str| {
+        CliError::flag(
+            "--vary",
+            &format!("NAME:LO:HI[:START] {why}"),
+            &format!("`{text}`"),
+        )
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    if !(3..=4).contains(&parts.len()) {
+        return Err(bad("(three or four fields)"));
+    }
+    let Some(variable) = Variable::from_name(parts[0]) else {
+        return Err(bad(&format!(
+            "with NAME one of {}",
+            Variable::NAMES.join(", ")
+        )));
+    };
+    let number = |s: &str| s.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+    let (Some(lo), Some(hi)) = (number(parts[1]), number(parts[2])) else {
+        return Err(bad("with finite numbers LO and HI"));
+    };
+    if lo >= hi {
+        return Err(bad("with LO < HI"));
+    }
+    let positive_only = !matches!(variable, Variable::KPto);
+    if positive_only && (lo < 0.0 || (variable != Variable::CPto && lo <= 0.0)) {
+        return Err(bad(&format!(
+            "with LO {} for {}",
+            if variable == Variable::CPto {
+                "≥ 0"
+            } else {
+                "> 0"
+            },
+            variable.name()
+        )));
+    }
+    let start = match parts.get(3) {
+        None => None,
+        Some(s) => match number(s) {
+            Some(x) if (lo..=hi).contains(&x) => Some(x),
+            _ => return Err(bad("with START a number within [LO, HI]")),
+        },
+    };
+    Ok((Bound { variable, lo, hi }, start))
+}
+
+/// Everything checked, ready to run.
+pub struct Prepared {
+    case: OptimizeCase,
+    bounds: Vec<Bound>,
+    start: Option<Vec<f64>>,
+    options: OptimizeOptions,
+    amplitude_deg: [f64; 3],
+    provenance: gyro_engine::provenance::Provenance,
+}
+
+/// Checks the flags, reads the spec and loads the model.
+pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
+    let mut bounds = Vec::new();
+    let mut starts = Vec::new();
+    for text in &args.vary {
+        let (b, s) = parse_vary(text)?;
+        if bounds.iter().any(|o: &Bound| o.variable == b.variable) {
+            return Err(CliError::flag(
+                "--vary",
+                "each variable at most once",
+                &format!("{} twice", b.variable.name()),
+            ));
+        }
+        bounds.push(b);
+        starts.push(s);
+    }
+    let c_pto = args
+        .c_pto
+        .as_ref()
+        .map(|n| damping("--c-pto", n))
+        .transpose()?;
+    let control = args.pto_law.validate()?;
+    let (rtol, atol) = args.tolerances.values()?;
+    if args.window_periods == 0 {
+        return Err(CliError::flag("--window-periods", "at least 1", "0"));
+    }
+    if args.max_iters == 0 {
+        return Err(CliError::flag("--max-iters", "at least 1", "0"));
+    }
+    let tolerance = args.tolerance.value;
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(CliError::flag(
+            "--tolerance",
+            "a fraction > 0",
+            &args.tolerance.text,
+        ));
+    }
+    if let Some(p) = &args.evaluations {
+        check_output_path("--evaluations", p)?;
+    }
+    let (excitation, amplitude_deg) = args.waves.build()?;
+    let period = excitation.period();
+    let span = (args.transient_periods + args.window_periods) as f64 * period;
+    let max = gyro_engine::integrate::Options::default().max_steps;
+    budget::run_span(
+        "--period with --transient-periods and --window-periods",
+        span,
+        period,
+        max,
+    )?;
+    let read = args.spec.read()?;
+    let loaded = read.clone().one_coordinate(args.spec.model)?;
+    let control = control.or(Control::from_spec(loaded.gimbal.control.as_ref()));
+    let pto = Pto::new(
+        PtoLaw::Constant(c_pto.unwrap_or(loaded.gimbal.damping)),
+        control,
+    );
+    let case = OptimizeCase {
+        spec: read.spec,
+        origin: read.origin,
+        kind: args.spec.model,
+        excitation,
+        pto,
+        transient_periods: args.transient_periods,
+        window_periods: args.window_periods,
+        integrator: Integrator::dop853(rtol, atol),
+    };
+    if !case.has_flywheel()
+        && let Some(b) = bounds
+            .iter()
+            .find(|b| matches!(b.variable, Variable::SpinRate | Variable::InertiaScale))
+    {
+        return Err(CliError::Usage(format!(
+            "--vary: expected a spec with a spinning body for {}, found {}, with none",
+            b.variable.name(),
+            case.origin
+        )));
+    }
+    let start = if starts.iter().any(Option::is_some) {
+        Some(
+            bounds
+                .iter()
+                .zip(&starts)
+                .map(|(b, s)| s.unwrap_or(0.5 * (b.lo + b.hi)))
+                .collect(),
+        )
+    } else {
+        None
+    };
+    Ok(Prepared {
+        provenance: loaded.provenance(),
+        case,
+        bounds,
+        start,
+        options: OptimizeOptions {
+            max_iters: args.max_iters,
+            tolerance,
+            ..OptimizeOptions::default()
+        },
+        amplitude_deg,
+    })
+}
+
+impl Prepared {
+    /// Runs the search.
+    pub fn run(&self) -> Result<OptimizeReport, CliError> {
+        optimize(
+            &self.case,
+            &self.bounds,
+            self.start.as_deref(),
+            &self.options,
+        )
+        .map_err(|e| CliError::Run(format!("optimize: {e}")))
+    }
+}
+
+/// `gyro-sim optimize --json`: the case and the report, the evaluations counted (they go
+/// to `--evaluations`).
+#[derive(Serialize)]
+struct OptimizeJson<'a> {
+    model: &'static str,
+    spec: &'a str,
+    amplitude_deg: [f64; 3],
+    period_s: f64,
+    objective: &'static str,
+    law: &'static str,
+    transient_periods: usize,
+    window_periods: usize,
+    variables: &'a [&'static str],
+    bounds: &'a [[f64; 2]],
+    start: &'a [f64],
+    optimum: &'a [f64],
+    mean_power_w: f64,
+    iterations: u64,
+    evaluations: usize,
+    termination: &'a str,
+    robustness: &'a [gyro_engine::studies::Robustness],
+    provenance: &'a gyro_engine::provenance::Provenance,
+}
+
+fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
+    OptimizeJson {
+        model: p.case.kind.name(),
+        spec: &p.case.origin,
+        amplitude_deg: p.amplitude_deg,
+        period_s: p.case.excitation.period(),
+        objective: "mean-power",
+        law: p.case.pto.control.name(),
+        transient_periods: p.case.transient_periods,
+        window_periods: p.case.window_periods,
+        variables: &r.variables,
+        bounds: &r.bounds,
+        start: &r.start,
+        optimum: &r.optimum,
+        mean_power_w: r.mean_power_w,
+        iterations: r.iterations,
+        evaluations: r.evaluations.len(),
+        termination: &r.termination,
+        robustness: &r.robustness,
+        provenance: &p.provenance,
+    }
+}
+
+/// What `gyro-sim optimize --json` prints for `args` (no `--evaluations` written).
+pub fn json(args: &OptimizeArgs) -> Result<String, CliError> {
+    let p = prepare(args)?;
+    let r = p.run()?;
+    super::study::to_json("optimize", &report_json(&p, &r))
+}
+
+/// Runs the command.
+pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
+    let p = prepare(args)?;
+    // Claimed before the search, so that an unwritable directory is reported now.
+    let evaluations = match &args.evaluations {
+        Some(path) => Some(TempFile::new(path, "").map_err(|e| {
+            CliError::Usage(format!(
+                "--evaluations: cannot write {}: {e}",
+                path.display()
+            ))
+        })?),
+        None => None,
+    };
+    let r = p.run()?;
+    if let Some(temp) = evaluations {
+        write_evaluations(temp, &r)?;
+        if args.report.notes() {
+            eprintln!(
+                "wrote {} evaluations to {}",
+                r.evaluations.len(),
+                args.evaluations
+                    .as_deref()
+                    .map_or("", |p| p.to_str().unwrap_or(""))
+            );
+        }
+    }
+    if args.report.json {
+        emit_json("optimize", &report_json(&p, &r))
+    } else {
+        emit(&human(&p, &r))
+    }
+}
+
+/// Every evaluation, one JSON object per line, renamed into place when complete.
+fn write_evaluations(temp: TempFile, r: &OptimizeReport) -> Result<(), CliError> {
+    let path: PathBuf = temp.final_path().to_path_buf();
+    let failed = |e: std::io::Error| {
+        CliError::Run(format!(
+            "--evaluations: writing {} failed: {e}",
+            path.display()
+        ))
+    };
+    let mut f = temp.create().map_err(failed)?;
+    for e in &r.evaluations {
+        let line = serde_json::to_string(e)
+            .map_err(|e| CliError::Run(format!("--evaluations: JSON failed: {e}")))?;
+        writeln!(f, "{line}").map_err(failed)?;
+    }
+    temp.sync(&f).map_err(failed)?;
+    drop(f);
+    temp.commit().map_err(failed)
+}
+
+fn human(p: &Prepared, r: &OptimizeReport) -> String {
+    let [roll, pitch, yaw] = p.amplitude_deg;
+    let point = |x: &[f64]| {
+        r.variables
+            .iter()
+            .zip(x)
+            .map(|(n, v)| format!("{n} = {}", sig(*v, 6)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut lines = vec![
+        format!(
+            "optimum {}: mean power {}",
+            point(&r.optimum),
+            power(r.mean_power_w)
+        ),
+        format!(
+            "  case        {} model, roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s, PTO law {}",
+            p.case.kind.name(),
+            sig(p.case.excitation.period(), 6),
+            p.case.pto.control.name()
+        ),
+        format!(
+            "  search      Nelder–Mead from {}: {} iterations, {} evaluations ({})",
+            point(&r.start),
+            r.iterations,
+            r.evaluations.len(),
+            r.termination
+        ),
+    ];
+    for rb in &r.robustness {
+        let pct =
+            |c: Option<f64>| c.map_or("failed".to_owned(), |c| format!("{:+.3} %", 100.0 * c));
+        lines.push(format!(
+            "  robustness  {} × 0.95: {}, × 1.05: {}",
+            rb.variable,
+            pct(rb.change[0]),
+            pct(rb.change[1])
+        ));
+    }
+    lines.join("\n")
+}

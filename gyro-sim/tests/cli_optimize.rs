@@ -1,0 +1,123 @@
+//! `gyro-sim optimize`: the optimum of the linear model, the evaluations file, the bounds,
+//! and the usage errors.
+
+use std::f64::consts::TAU;
+use std::fs;
+
+use serde_json::Value;
+
+mod common;
+use common::*;
+
+const LINEAR: &[&str] = &[
+    "optimize",
+    "--model",
+    "linear",
+    "--pitch-deg",
+    "8",
+    "--period",
+    "5",
+    "--transient-periods",
+    "30",
+    "--window-periods",
+    "4",
+];
+
+fn optimize(extra: &[&str]) -> Value {
+    let mut args = LINEAR.to_vec();
+    args.extend_from_slice(extra);
+    args.push("--json");
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{extra:?}: {}", o.stderr);
+    serde_json::from_str(o.stdout.trim()).unwrap()
+}
+
+#[test]
+fn the_linear_models_optimal_damping_and_every_evaluation() {
+    // Claim: the default spec's linear model under pitch is I ε̈ + (c_f + c) ε̇ = I_fx Ω θ̇
+    // (docs/equations.md, Eq. (15) with roll and yaw 0), with I = I_ζ the moment of
+    // inertia about the precession axis: its steady power is largest at
+    // c* = √(c_f² + (ω I_ζ)²). Table 1: I_ζ = 1113.04 + 2525.21 + 0.625 + 120 · 1² kg m²,
+    // c_f = 2000 N m s/rad.
+    let i_zeta = 1113.04 + 2525.21 + 0.625 + 120.0;
+    let c_star = 2000f64.hypot(TAU / 5.0 * i_zeta);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("evals.jsonl");
+    let v = optimize(&["--vary", "c_pto:500:20000", "--evaluations", s(&file)]);
+    let c = v["optimum"][0].as_f64().unwrap();
+    assert!((c / c_star - 1.0).abs() < 0.01, "{c} vs {c_star}");
+    assert_eq!(v["variables"][0], "c_pto");
+    assert_eq!(v["objective"], "mean-power");
+    let lines: Vec<Value> = fs::read_to_string(&file)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len() as u64, v["evaluations"].as_u64().unwrap());
+    let best = lines
+        .iter()
+        .filter_map(|e| e["mean_power_w"].as_f64())
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(best, v["mean_power_w"].as_f64().unwrap());
+    for (i, e) in lines.iter().enumerate() {
+        assert_eq!(e["index"], i as u64);
+        let x = e["x"][0].as_f64().unwrap();
+        assert!((500.0..=20000.0).contains(&x), "{e}");
+    }
+    // The robustness: ± 5 % of c lowers the power, both ways.
+    for change in v["robustness"][0]["change"].as_array().unwrap() {
+        assert!(change.as_f64().unwrap() < 0.0, "{v}");
+    }
+    assert_eq!(entries(dir.path()), vec!["evals.jsonl".to_owned()]);
+}
+
+#[test]
+fn the_optimum_stays_within_the_bounds() {
+    // The linear model's wave torque grows with the spin rate Ω: the best Ω of [50, 150]
+    // is the upper bound, and the search never leaves the bounds to find it.
+    let v = optimize(&["--vary", "spin_rate:50:150", "--c-pto", "4000"]);
+    let omega = v["optimum"][0].as_f64().unwrap();
+    assert!(omega <= 150.0 && omega > 148.5, "{v}");
+}
+
+#[test]
+fn bad_flags_exit_2_naming_them() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--vary", "c_pto:10"], "--vary", "c_pto:10"),
+        (&["--vary", "damping:0:10"], "--vary", "damping:0:10"),
+        (&["--vary", "c_pto:10:5"], "--vary", "LO < HI"),
+        (&["--vary", "c_pto:-1:5"], "--vary", "c_pto:-1:5"),
+        (&["--vary", "c_pto:0:5:9"], "--vary", "START"),
+        (
+            &["--vary", "c_pto:0:5", "--vary", "c_pto:1:2"],
+            "--vary",
+            "c_pto twice",
+        ),
+        (
+            &["--vary", "c_pto:0:5", "--tolerance", "0"],
+            "--tolerance",
+            "0",
+        ),
+        (
+            &["--vary", "c_pto:0:5", "--max-iters", "0"],
+            "--max-iters",
+            "0",
+        ),
+        (
+            &["--vary", "c_pto:0:5", "--k-pto", "3"],
+            "--k-pto",
+            "no --pto-law",
+        ),
+    ];
+    for (extra, flag, value) in cases {
+        let mut args = LINEAR.to_vec();
+        args.extend_from_slice(extra);
+        assert_usage_error(&run(&args), extra, flag, value);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no/such/dir/e.jsonl");
+    let mut args = LINEAR.to_vec();
+    args.extend_from_slice(&["--vary", "c_pto:0:5", "--evaluations", s(&missing)]);
+    assert_usage_error(&run(&args), &args, "--evaluations", "no/such/dir");
+    assert!(entries(dir.path()).is_empty());
+}
