@@ -27,8 +27,8 @@ pub use chirp_map::{
     ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_map, chirp_response,
 };
 pub use optimize::{
-    Bound, Evaluation, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness, Variable,
-    optimize,
+    Bound, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness,
+    Variable, optimize,
 };
 pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
 pub use regime::{RegimeOptions, RegimeReport, regime};

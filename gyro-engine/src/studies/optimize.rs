@@ -5,7 +5,11 @@
 //! rate and a scale of its inertia; the last two change the spec's numbers, which the
 //! generated equations' parametric flavour reads at run time (no regeneration). Each
 //! evaluation is a run from rest: `transient_periods` forcing periods discarded, the mean
-//! power of the next `window_periods` (the objective `mean-power`).
+//! power of the next `window_periods` (the objective `mean-power`). The objective
+//! `margin` is the same power subject to a distance of at least δ (in c_PTO) from the
+//! nearest bifurcation of the orbit that run reaches, found by continuation in c_PTO
+//! ([`bounding_bifurcations`]): the robust optimum of the T = 5 s, 8° case, whose
+//! plain optimum sits 29 N m s/rad below a fold.
 //!
 //! The search is argmin's Nelder–Mead simplex. Why it: the objective is a time-domain
 //! run, with no gradient short of a variational run per variable, and it is only
@@ -23,7 +27,10 @@ use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
 use super::StudyError;
-use crate::equations::{Equations, ModelKind};
+use super::continuation::{
+    Case as ContinuationCase, ContinuationSettings, Parameter, bounding_bifurcations,
+};
+use crate::equations::{Equations, Jacobian, ModelKind};
 use crate::excitation::Harmonic;
 use crate::integrate::NoObserver;
 use crate::pto::{Pto, PtoLaw};
@@ -90,6 +97,31 @@ impl Bound {
     }
 }
 
+/// What the search maximises.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "objective")]
+pub enum Objective {
+    /// The window's mean power.
+    MeanPower,
+    /// The window's mean power, its orbit at least `delta` (N m s/rad, in c_PTO) from the
+    /// nearest bifurcation (a quadratic penalty `MARGIN_PENALTY (1 − d/δ)²` in units of
+    /// the start's power where the distance d falls short; the full model, the damper law).
+    Margin {
+        /// δ, N m s/rad.
+        delta: f64,
+    },
+}
+
+impl Objective {
+    /// `mean-power` or `margin`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Objective::MeanPower => "mean-power",
+            Objective::Margin { .. } => "margin",
+        }
+    }
+}
+
 /// One harmonic case to optimise: the spec (its numbers the baseline of spin rate and
 /// inertia), the model, the forcing, the PTO whose law is kept, and the windows.
 #[derive(Clone, Debug)]
@@ -110,6 +142,8 @@ pub struct OptimizeCase {
     pub window_periods: usize,
     /// The integrator.
     pub integrator: Integrator,
+    /// What is maximised.
+    pub objective: Objective,
 }
 
 /// The search's settings.
@@ -143,11 +177,22 @@ pub struct Evaluation {
     pub x: Vec<f64>,
     /// The window's mean absorbed power, W (null when the run failed).
     pub mean_power_w: Option<f64>,
+    /// With `margin`: the nearest bifurcation's c_PTO less the point's, N m s/rad (null
+    /// when none lies within 2δ).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub margin: Option<f64>,
+    /// With `margin`: that bifurcation's kind.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bifurcation: Option<&'static str>,
     /// Whether the search asked for a point outside the bounds (then penalised).
     pub clamped: bool,
     /// Why the run failed, if it did.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// What the search minimised: the negated mean power over the start's, plus the
+    /// penalties.
+    #[serde(skip)]
+    pub cost: f64,
 }
 
 /// The mean power at a variable's value ± the robustness step.
@@ -176,6 +221,9 @@ pub struct OptimizeReport {
     pub optimum: Vec<f64>,
     /// Its mean power, W.
     pub mean_power_w: f64,
+    /// With `margin`: its nearest bifurcation's distance in c_PTO, N m s/rad (null when
+    /// none lies within 2δ, or with `mean-power`).
+    pub margin: Option<f64>,
     /// Nelder–Mead iterations made.
     pub iterations: u64,
     /// Why the search stopped (argmin's words).
@@ -186,6 +234,8 @@ pub struct OptimizeReport {
     pub robustness: Vec<Robustness>,
 }
 
+/// The margin objective's penalty weight, in units of the starting point's power.
+const MARGIN_PENALTY: f64 = 1e3;
 /// Cost, in units of the starting point's power, of a run that failed.
 const FAILED_COST: f64 = 1e6;
 /// The penalty per unit² of the normalised distance outside the bounds, in units of the
@@ -198,6 +248,47 @@ impl OptimizeCase {
     /// # Errors
     /// The model's (a spec the equations cannot take) or the integration's.
     pub fn mean_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        let (spec, pto) = self.at(bounds, x);
+        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        self.window_power(&model, pto)
+    }
+
+    /// The nearest bifurcation within `2δ` of the orbit a run from rest reaches at `x`
+    /// (the damper at the point's c_PTO): its signed distance in c_PTO and its kind.
+    ///
+    /// # Errors
+    /// Not the full model of a spec with a Jacobian; the run or the shooting fails.
+    pub fn margin(
+        &self,
+        bounds: &[Bound],
+        x: &[f64],
+        delta: f64,
+    ) -> Result<Option<(f64, &'static str)>, StudyError> {
+        let (spec, pto) = self.at(bounds, x);
+        let spec = spec.as_ref().unwrap_or(&self.spec);
+        let model = Equations::new(spec, &self.origin, ModelKind::Full)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let jacobian =
+            Jacobian::new(spec, &self.origin).map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let c = pto.c_pto(0.0);
+        let case = ContinuationCase {
+            amplitude_deg: self.excitation.amplitude().map(f64::to_degrees),
+            period: self.excitation.period(),
+            c_pto: c,
+        };
+        let settings = ContinuationSettings {
+            transient_periods: self.transient_periods,
+            max_branches: 1,
+            ..ContinuationSettings::new(Parameter::CPto, c, c)
+        };
+        let range = ((c - 2.0 * delta).max(0.0), c + 2.0 * delta);
+        let bounds = bounding_bifurcations(&model, &jacobian, &case, &settings, range)?;
+        Ok(bounds.nearest().map(|b| (b.margin, b.kind)))
+    }
+
+    /// The spec (when a variable changes it) and the PTO at `x`.
+    fn at(&self, bounds: &[Bound], x: &[f64]) -> (Option<Spec>, Pto) {
         let mut pto = self.pto;
         let mut spec: Option<Spec> = None;
         for (b, &v) in bounds.iter().zip(x) {
@@ -210,13 +301,16 @@ impl OptimizeCase {
                 }
             }
         }
-        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
-            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        (spec, pto)
+    }
+
+    /// The window's mean power of `model` with `pto`, from rest.
+    fn window_power(&self, model: &Equations, pto: Pto) -> Result<f64, StudyError> {
         let period = self.excitation.period();
         let settle = self.transient_periods as f64 * period;
         let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
         let y = if settle > 0.0 {
-            simulate::run(&model, &self.excitation, &cfg, &mut NoObserver)?.y
+            simulate::run(model, &self.excitation, &cfg, &mut NoObserver)?.y
         } else {
             cfg.y0
         };
@@ -227,7 +321,7 @@ impl OptimizeCase {
             ..cfg
         };
         let mut meter = PowerMeter::new(pto);
-        simulate::run(&model, &self.excitation, &window, &mut meter)?;
+        simulate::run(model, &self.excitation, &window, &mut meter)?;
         Ok(meter.mean_w())
     }
 
@@ -280,21 +374,43 @@ impl Problem<'_> {
             .zip(&clamped)
             .map(|(b, &v)| b.from_unit(v))
             .collect();
-        let result = self.case.mean_power(self.bounds, &x);
+        let result =
+            self.case
+                .mean_power(self.bounds, &x)
+                .and_then(|p| match self.case.objective {
+                    Objective::MeanPower => Ok((p, None)),
+                    Objective::Margin { delta } => {
+                        let m = self.case.margin(self.bounds, &x, delta)?;
+                        Ok((p, Some(m)))
+                    }
+                });
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         let index = log.len();
-        let (power, error) = match result {
-            Ok(p) => (Some(p), None),
-            Err(e) => (None, Some(e.to_string())),
+        let (power, margin, error) = match result {
+            Ok((p, m)) => (Some(p), m, None),
+            Err(e) => (None, None, Some(e.to_string())),
         };
+        let nearest = margin.flatten();
         log.push(Evaluation {
             index,
             x,
             mean_power_w: power,
+            margin: nearest.map(|m| m.0),
+            bifurcation: nearest.map(|m| m.1),
             clamped: outside > 0.0,
             error,
+            cost: f64::NAN,
         });
-        let cost = power.map_or(FAILED_COST, |p| -p / self.scale) + OUTSIDE_PENALTY * outside;
+        let shortfall = match (self.case.objective, nearest) {
+            (Objective::Margin { delta }, Some((d, _))) => (1.0 - d.abs() / delta).max(0.0),
+            _ => 0.0,
+        };
+        let cost = power.map_or(FAILED_COST, |p| -p / self.scale)
+            + OUTSIDE_PENALTY * outside
+            + MARGIN_PENALTY * shortfall * shortfall;
+        if let Some(e) = log.last_mut() {
+            e.cost = cost;
+        }
         (power, cost)
     }
 }
@@ -357,15 +473,15 @@ pub fn optimize(
     let termination = state.get_termination_status().to_string();
     drop(result);
     let evaluations = log.into_inner().unwrap_or_else(|e| e.into_inner());
-    // The best evaluation made (the simplex's best vertex is one of them).
+    // The evaluation of least cost (the simplex's best vertex is one of them).
     let best = evaluations
         .iter()
         .filter(|e| !e.clamped)
         .filter_map(|e| e.mean_power_w.map(|p| (p, e)))
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    let (mean_power_w, optimum) = match best {
-        Some((p, e)) if p >= p0 => (p, e.x.clone()),
-        _ => (p0, start.clone()),
+        .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost));
+    let (mean_power_w, optimum, margin) = match best {
+        Some((p, e)) => (p, e.x.clone(), e.margin),
+        None => (p0, start.clone(), None),
     };
     let robustness = robustness(
         case,
@@ -380,6 +496,7 @@ pub fn optimize(
         start,
         optimum,
         mean_power_w,
+        margin,
         iterations,
         termination,
         evaluations,

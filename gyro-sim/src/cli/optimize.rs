@@ -7,11 +7,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use gyro_engine::equations::ModelKind;
 use gyro_engine::output::TempFile;
 use gyro_engine::pto::{Control, Pto, PtoLaw};
 use gyro_engine::simulate::Integrator;
 use gyro_engine::studies::{
-    Bound, OptimizeCase, OptimizeOptions, OptimizeReport, Variable, optimize,
+    Bound, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Variable, optimize,
 };
 use serde::Serialize;
 
@@ -26,6 +27,9 @@ use super::study::{ReportArgs, ToleranceArgs, check_output_path, emit, emit_json
 pub enum ObjectiveArg {
     /// The mean absorbed power of the window after the transient, from rest.
     MeanPower,
+    /// The mean power, the orbit at least --margin-delta from the nearest bifurcation
+    /// (continuation in c_PTO; the full model, the damper law).
+    Margin,
 }
 
 /// The flags of `gyro-sim optimize`.
@@ -46,6 +50,11 @@ pub struct OptimizeArgs {
     /// What to maximise.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::MeanPower)]
     pub objective: ObjectiveArg,
+
+    /// The least distance δ in c_PTO from the nearest bifurcation, N m s/rad, > 0
+    /// (`--objective margin`, where it is required).
+    #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
+    pub margin_delta: Option<Num>,
 
     /// c_PTO where it is not varied, N m s/rad, ≥ 0 [default: the spec's pto.damping].
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
@@ -131,6 +140,50 @@ fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
     Ok((Bound { variable, lo, hi }, start))
 }
 
+/// The objective of the flags: `margin` needs its δ, the full model and no k_pto.
+fn objective(args: &OptimizeArgs, bounds: &[Bound]) -> Result<Objective, CliError> {
+    match args.objective {
+        ObjectiveArg::MeanPower => match &args.margin_delta {
+            Some(_) => Err(CliError::flag(
+                "--margin-delta",
+                "--objective margin",
+                "--objective mean-power",
+            )),
+            None => Ok(Objective::MeanPower),
+        },
+        ObjectiveArg::Margin => {
+            let Some(n) = &args.margin_delta else {
+                return Err(CliError::Usage(
+                    "--margin-delta: expected a distance with --objective margin, found none"
+                        .to_owned(),
+                ));
+            };
+            if !(n.value.is_finite() && n.value > 0.0) {
+                return Err(CliError::flag(
+                    "--margin-delta",
+                    "a distance > 0 (N m s/rad)",
+                    &n.text,
+                ));
+            }
+            if args.spec.model != ModelKind::Full {
+                return Err(CliError::Usage(format!(
+                    "--objective margin: expected --model full (the continuation needs its \
+                     Jacobian), found --model {}",
+                    args.spec.model.name()
+                )));
+            }
+            if bounds.iter().any(|b| b.variable == Variable::KPto) {
+                return Err(CliError::Usage(
+                    "--vary: expected no k_pto with --objective margin (the continuation knows \
+                     c_PTO only), found k_pto"
+                        .to_owned(),
+                ));
+            }
+            Ok(Objective::Margin { delta: n.value })
+        }
+    }
+}
+
 /// Everything checked, ready to run.
 pub struct Prepared {
     case: OptimizeCase,
@@ -181,6 +234,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
     if let Some(p) = &args.evaluations {
         check_output_path("--evaluations", p)?;
     }
+    let objective = objective(args, &bounds)?;
     let (excitation, amplitude_deg) = args.waves.build()?;
     let period = excitation.period();
     let span = (args.transient_periods + args.window_periods) as f64 * period;
@@ -207,7 +261,15 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         transient_periods: args.transient_periods,
         window_periods: args.window_periods,
         integrator: Integrator::dop853(rtol, atol),
+        objective,
     };
+    if matches!(objective, Objective::Margin { .. }) && !case.pto.is_damper() {
+        return Err(CliError::Usage(format!(
+            "--objective margin: expected the damper law (the continuation knows c_PTO only), \
+             found --pto-law {}",
+            case.pto.control.name()
+        )));
+    }
     if !case.has_flywheel()
         && let Some(b) = bounds
             .iter()
@@ -266,6 +328,11 @@ struct OptimizeJson<'a> {
     amplitude_deg: [f64; 3],
     period_s: f64,
     objective: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    margin_delta: Option<f64>,
+    /// The optimum's nearest bifurcation's distance in c_PTO (with `margin`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    margin: Option<f64>,
     law: &'static str,
     transient_periods: usize,
     window_periods: usize,
@@ -287,7 +354,12 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
         spec: &p.case.origin,
         amplitude_deg: p.amplitude_deg,
         period_s: p.case.excitation.period(),
-        objective: "mean-power",
+        objective: p.case.objective.name(),
+        margin_delta: match p.case.objective {
+            Objective::Margin { delta } => Some(delta),
+            Objective::MeanPower => None,
+        },
+        margin: r.margin,
         law: p.case.pto.control.name(),
         transient_periods: p.case.transient_periods,
         window_periods: p.case.window_periods,
@@ -374,9 +446,20 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    let margin = match (p.case.objective, r.margin) {
+        (Objective::Margin { delta }, Some(m)) => format!(
+            ", nearest bifurcation {} N m s/rad away (δ = {})",
+            sig(m, 4),
+            sig(delta, 4)
+        ),
+        (Objective::Margin { delta }, None) => {
+            format!(", no bifurcation within 2δ = {}", sig(2.0 * delta, 4))
+        }
+        (Objective::MeanPower, _) => String::new(),
+    };
     let mut lines = vec![
         format!(
-            "optimum {}: mean power {}",
+            "optimum {}: mean power {}{margin}",
             point(&r.optimum),
             power(r.mean_power_w)
         ),

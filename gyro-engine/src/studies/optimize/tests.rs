@@ -16,6 +16,7 @@ fn linear_case(control: Control) -> OptimizeCase {
         transient_periods: 30,
         window_periods: 4,
         integrator: Integrator::dop853(1e-10, 1e-10),
+        objective: Objective::MeanPower,
     }
 }
 
@@ -121,4 +122,50 @@ fn spin_rate_goes_through_the_parametric_flavour() {
     let q = |s: f64| case.mean_power(&scaled, &[4000.0, s]).unwrap();
     assert_ne!(q(1.0), q(2.0));
     assert_eq!(q(1.0), p100);
+}
+
+#[test]
+fn the_margin_objective_keeps_the_optimum_delta_below_the_fold() {
+    // At T = 5 s, 8° the full model's best constant damping (5,861 N m s/rad) lies 29 N m
+    // s/rad below a fold at 5,890.05 (README, Fig. 13's bounding fold). With δ = 100 the
+    // constraint is active: the robust optimum sits δ below the fold, the fold still the
+    // nearest bifurcation, and the plain optimum's power is not reached.
+    let case = OptimizeCase {
+        kind: ModelKind::Full,
+        excitation: Harmonic::new([0.0, 8f64.to_radians(), 0.0], 5.0).unwrap(),
+        transient_periods: 60,
+        window_periods: 24,
+        integrator: Integrator::default(),
+        objective: Objective::Margin { delta: 100.0 },
+        ..linear_case(Control::Damper)
+    };
+    let bounds = [Bound {
+        variable: Variable::CPto,
+        lo: 5600.0,
+        hi: 6000.0,
+    }];
+    let options = OptimizeOptions {
+        tolerance: 1e-7,
+        ..OptimizeOptions::default()
+    };
+    let r = optimize(&case, &bounds, Some(&[5700.0]), &options).unwrap();
+    let (c, margin) = (r.optimum[0], r.margin.unwrap());
+    eprintln!(
+        "margin optimum c = {c}, margin {margin}, {} W, {} evaluations",
+        r.mean_power_w,
+        r.evaluations.len()
+    );
+    assert!(
+        margin > 0.0 && (margin / 100.0 - 1.0).abs() < 1e-3,
+        "{margin}"
+    );
+    assert!(
+        ((c + margin) / 5890.05 - 1.0).abs() < 1e-4,
+        "fold at {}",
+        c + margin
+    );
+    let best = r.evaluations.iter().find(|e| e.x == r.optimum).unwrap();
+    assert_eq!(best.bifurcation, Some("fold"));
+    let plain = case.mean_power(&bounds, &[5861.0]).unwrap();
+    assert!(r.mean_power_w < plain, "{} vs {plain}", r.mean_power_w);
 }
