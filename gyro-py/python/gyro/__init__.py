@@ -68,6 +68,12 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "sweep": _CHOICE,
         "c_pto": _NUM,
         "c_pto_ramp": _PAIR,
+        "pto_law": _CHOICE,
+        "k_pto": _NUM,
+        "max_torque": _NUM,
+        "max_power": _NUM,
+        "coulomb_torque": _NUM,
+        "coulomb_rate": _NUM,
         "duration": _NUM,
         "dt_out": _NUM,
         "eps0": _NUM,
@@ -367,6 +373,12 @@ def simulate(
     sweep: Optional[str] = None,
     c_pto: Optional[float] = None,
     c_pto_ramp: Union[None, str, Sequence[float]] = None,
+    pto_law: Optional[str] = None,
+    k_pto: Optional[float] = None,
+    max_torque: Optional[float] = None,
+    max_power: Optional[float] = None,
+    coulomb_torque: Optional[float] = None,
+    coulomb_rate: Optional[float] = None,
     duration: Optional[float] = None,
     dt_out: Optional[float] = None,
     eps0: Optional[float] = None,
@@ -387,7 +399,10 @@ def simulate(
     Defaults (None): ``roll_deg=0``, ``pitch_deg=8``, ``yaw_deg=0`` (degrees),
     ``period=2π`` (s), ``chirp=None`` (``"up"`` or ``"down"``: sweep the period over the
     run instead), ``period_range=(3, 15)``, ``sweep="frequency"``, ``c_pto`` the spec's
-    damping (or ``c_pto_ramp=(C0, C1)``), ``duration=140`` (s), ``dt_out=0.01`` (s),
+    damping (or ``c_pto_ramp=(C0, C1)``), ``pto_law`` the spec's law or ``"damper"``
+    (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
+    with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``:
+    docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
     ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``),
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
     of several coordinates (§3.5): ``coordinate`` (default the first joint), ``q0``
