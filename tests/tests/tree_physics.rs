@@ -97,7 +97,7 @@ fn run_one(
         t0: 0.0,
         t_end,
         y0,
-        pto: PtoLaw::Constant(c_pto),
+        pto: PtoLaw::Constant(c_pto).into(),
         integrator: Integrator::Dop853(Options::with_tolerances(1e-12, 1e-12)),
     };
     let mut out = Trajectory::default();

@@ -88,11 +88,11 @@ pub struct Bound {
 }
 
 impl Bound {
-    fn from_unit(&self, u: f64) -> f64 {
+    fn value_at(&self, u: f64) -> f64 {
         self.lo + u * (self.hi - self.lo)
     }
 
-    fn to_unit(&self, x: f64) -> f64 {
+    fn unit_of(&self, x: f64) -> f64 {
         (x - self.lo) / (self.hi - self.lo)
     }
 }
@@ -372,18 +372,19 @@ impl Problem<'_> {
             .bounds
             .iter()
             .zip(&clamped)
-            .map(|(b, &v)| b.from_unit(v))
+            .map(|(b, &v)| b.value_at(v))
             .collect();
-        let result =
-            self.case
-                .mean_power(self.bounds, &x)
-                .and_then(|p| match self.case.objective {
-                    Objective::MeanPower => Ok((p, None)),
-                    Objective::Margin { delta } => {
-                        let m = self.case.margin(self.bounds, &x, delta)?;
-                        Ok((p, Some(m)))
-                    }
-                });
+        // The window's power and the margin's continuation are independent: in parallel.
+        let result = match self.case.objective {
+            Objective::MeanPower => self.case.mean_power(self.bounds, &x).map(|p| (p, None)),
+            Objective::Margin { delta } => {
+                let (p, m) = rayon::join(
+                    || self.case.mean_power(self.bounds, &x),
+                    || self.case.margin(self.bounds, &x, delta),
+                );
+                p.and_then(|p| Ok((p, Some(m?))))
+            }
+        };
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         let index = log.len();
         let (power, margin, error) = match result {
@@ -451,7 +452,7 @@ pub fn optimize(
     let u0: Vec<f64> = bounds
         .iter()
         .zip(&start)
-        .map(|(b, &x)| b.to_unit(x))
+        .map(|(b, &x)| b.unit_of(x))
         .collect();
     // The initial simplex: the start and a step of a quarter of each range towards the
     // middle (inside the bounds from any start).
@@ -504,7 +505,8 @@ pub fn optimize(
     })
 }
 
-/// The power at `optimum` with each variable in turn × (1 ± step).
+/// The power at `optimum` with each variable in turn × (1 ± step) (the variables in
+/// parallel, collected in order).
 fn robustness(
     case: &OptimizeCase,
     bounds: &[Bound],
@@ -512,8 +514,9 @@ fn robustness(
     best: f64,
     step: f64,
 ) -> Vec<Robustness> {
+    use rayon::prelude::*;
     bounds
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, b)| {
             let at = |factor: f64| {

@@ -263,6 +263,14 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         integrator: Integrator::dop853(rtol, atol),
         objective,
     };
+    if matches!(case.pto.control, Control::Coulomb { .. })
+        && bounds.iter().any(|b| b.variable == Variable::KPto)
+    {
+        return Err(CliError::Usage(
+            "--vary: expected no k_pto with --pto-law coulomb (the law has no spring), found k_pto"
+                .to_owned(),
+        ));
+    }
     if matches!(objective, Objective::Margin { .. }) && !case.pto.is_damper() {
         return Err(CliError::Usage(format!(
             "--objective margin: expected the damper law (the continuation knows c_PTO only), \
@@ -348,6 +356,16 @@ struct OptimizeJson<'a> {
     provenance: &'a gyro_engine::provenance::Provenance,
 }
 
+/// The law the search ran: a varied k_PTO makes the damper a spring–damper.
+fn law_name(p: &Prepared) -> &'static str {
+    let control = p.case.pto.control;
+    if p.bounds.iter().any(|b| b.variable == Variable::KPto) {
+        control.with_stiffness(1.0).name()
+    } else {
+        control.name()
+    }
+}
+
 fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
     OptimizeJson {
         model: p.case.kind.name(),
@@ -360,7 +378,7 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
             Objective::MeanPower => None,
         },
         margin: r.margin,
-        law: p.case.pto.control.name(),
+        law: law_name(p),
         transient_periods: p.case.transient_periods,
         window_periods: p.case.window_periods,
         variables: &r.variables,
@@ -467,7 +485,7 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             "  case        {} model, roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s, PTO law {}",
             p.case.kind.name(),
             sig(p.case.excitation.period(), 6),
-            p.case.pto.control.name()
+            law_name(p)
         ),
         format!(
             "  search      Nelder–Mead from {}: {} iterations, {} evaluations ({})",
