@@ -61,12 +61,18 @@ where
         let mut y0 = self.base.clone();
         y0[k] = cfg.y0[0];
         y0[n + k] = cfg.y0[1];
+        if !cfg.pto.is_damper() {
+            return Err(IntegrateError::InvalidArgument(format!(
+                "the {} PTO law is for one-coordinate models; a hull's joints take the damper",
+                cfg.pto.control.name()
+            )));
+        }
         let joints = N - self.hydro.rotations.len();
         let hull = HullRunConfig {
             t0: cfg.t0,
             t_end: cfg.t_end,
             y0,
-            pto: vec![cfg.pto; joints],
+            pto: vec![cfg.pto.damping; joints],
             locked: self.locked.clone(),
             integrator: cfg.integrator,
         };

@@ -15,6 +15,7 @@ pub mod attractors;
 pub mod chirp_map;
 pub mod continuation;
 pub mod heading;
+pub mod optimize;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;
@@ -30,6 +31,10 @@ pub use chirp_map::{
 };
 pub use heading::{
     HeadingOptions, HeadingPoint, hull_heading_sweep, prescribed_heading_sweep, slope_split,
+};
+pub use optimize::{
+    Bound, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness,
+    Variable, optimize,
 };
 pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
 pub use regime::{RegimeOptions, RegimeReport, SteadyState, regime};
@@ -56,6 +61,9 @@ pub enum StudyError {
     /// does not fit).
     #[error("{0}")]
     Hull(String),
+    /// An optimisation could not start or go on.
+    #[error("{0}")]
+    Optimize(String),
     /// The run ended before the analysis window did.
     #[error("the run did not cover the analysis window [{t0}, {t1}] s")]
     NoWindow {

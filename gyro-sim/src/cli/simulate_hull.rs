@@ -504,6 +504,7 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
                 .collect();
             EnergySummary::new(a, &names)
         }),
+        pto_metrics: None,
     }
 }
 

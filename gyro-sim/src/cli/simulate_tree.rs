@@ -750,6 +750,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         coordinates: Some(coordinates),
         max_reaction_nm: Some(r.max_reaction_nm),
         energy: None,
+        pto_metrics: None,
     }
 }
 
