@@ -372,7 +372,7 @@ fn simulate<'py>(
     Ok((summary, columns.names, arrays))
 }
 
-/// A study (`regime`, `attractors`, `continuation`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
+/// A study (`regime`, `attractors`, `continuation`, `optimize`, `heading-sweep`, `sweep-pto`, `chirp-map`, `power-map`): the JSON text `--json`
 /// prints.
 #[pyfunction]
 #[pyo3(signature = (spec, argv))]
@@ -392,6 +392,14 @@ fn study(py: Python<'_>, spec: Option<PyRef<'_, Spec>>, argv: Vec<String>) -> Py
             Command::Continuation(mut a) => {
                 a.spec.preloaded = read;
                 gyro_sim::cli::continuation::json(&a)
+            }
+            Command::Optimize(mut a) => {
+                a.spec.preloaded = read;
+                gyro_sim::cli::optimize::json(&a)
+            }
+            Command::HeadingSweep(mut a) => {
+                a.spec.preloaded = read;
+                gyro_sim::cli::heading_sweep::json(&a, &())
             }
             Command::SweepPto(mut a) => {
                 a.spec.preloaded = read;

@@ -11,8 +11,8 @@ keyword left at ``None`` takes the command line's default.
 >>> gyro.power_map(periods="4:6:1", amplitudes_deg="6,8").to_xarray()
 
 ``simulate`` returns a :class:`Run` (numpy arrays named as the CSV's columns, and the
-summary ``--json`` prints); ``regime``, ``attractors``, ``continuation``, ``sweep_pto``,
-``chirp_map`` and ``power_map`` return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
+summary ``--json`` prints); ``regime``, ``attractors``, ``continuation``, ``optimize``,
+``heading_sweep``, ``sweep_pto``, ``chirp_map`` and ``power_map`` return the dict ``--json`` prints (the maps with ``to_xarray()``). ``cases``,
 ``run_cases`` and ``merge`` are the case lists of ``gyro-sim cases``, ``run-cases`` and
 ``merge``; :mod:`gyro.dask` runs them on a Dask cluster.
 
@@ -42,6 +42,8 @@ __all__ = [
     "regime",
     "attractors",
     "continuation",
+    "optimize",
+    "heading_sweep",
     "sweep_pto",
     "chirp_map",
     "power_map",
@@ -54,11 +56,30 @@ __all__ = [
 _PROG = "gyro-sim"
 
 # The kinds of flag values, and how a Python value becomes the flag's text.
-_NUM, _COUNT, _PAIR, _LIST, _CHOICE, _TEXT, _SWITCH, _NAMED, _STATE = range(9)
+_NUM, _COUNT, _PAIR, _LIST, _CHOICE, _TEXT, _SWITCH, _NAMED, _STATE, _BOUNDS = range(10)
 
 _HARMONIC = {"roll_deg": _NUM, "pitch_deg": _NUM, "yaw_deg": _NUM, "period": _NUM}
 _TREE = {"coordinate": _TEXT, "q0": _NAMED, "wave_moment": _NAMED}
 _TOLERANCES = {"rtol": _NUM, "atol": _NUM}
+_PTO_LAW = {
+    "pto_law": _CHOICE,
+    "k_pto": _NUM,
+    "max_torque": _NUM,
+    "max_power": _NUM,
+    "coulomb_torque": _NUM,
+    "coulomb_rate": _NUM,
+}
+# A hull's waves in metres (`--heading` apart: heading_sweep has `headings`).
+_SEA = {
+    "waves": _CHOICE,
+    "wave_height": _NUM,
+    "hs": _NUM,
+    "tp": _NUM,
+    "gamma": _NUM,
+    "spreading": _NUM,
+    "seed": _COUNT,
+    "components": _COUNT,
+}
 _STEADY = {"transient_periods": _COUNT, "window_periods": _COUNT, "lyapunov_periods": _COUNT}
 
 _FLAGS: Dict[str, Dict[str, int]] = {
@@ -70,26 +91,14 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "sweep": _CHOICE,
         "c_pto": _NUM,
         "c_pto_ramp": _PAIR,
-        "pto_law": _CHOICE,
-        "k_pto": _NUM,
-        "max_torque": _NUM,
-        "max_power": _NUM,
-        "coulomb_torque": _NUM,
-        "coulomb_rate": _NUM,
+        **_PTO_LAW,
         "duration": _NUM,
         "dt_out": _NUM,
         "eps0": _NUM,
         "eps_dot0": _NUM,
         **_TREE,
-        "waves": _CHOICE,
-        "wave_height": _NUM,
+        **_SEA,
         "heading": _NUM,
-        "hs": _NUM,
-        "tp": _NUM,
-        "gamma": _NUM,
-        "spreading": _NUM,
-        "seed": _COUNT,
-        "components": _COUNT,
         "integrator": _CHOICE,
         **_TOLERANCES,
         "step": _NUM,
@@ -127,6 +136,32 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "subharmonic": _COUNT,
         "transient_periods": _COUNT,
         "max_branches": _COUNT,
+    },
+    "optimize": {
+        "model": _CHOICE,
+        **_HARMONIC,
+        "vary": _BOUNDS,
+        "objective": _CHOICE,
+        "margin_delta": _NUM,
+        "c_pto": _NUM,
+        **_PTO_LAW,
+        "transient_periods": _COUNT,
+        "window_periods": _COUNT,
+        "max_iters": _COUNT,
+        "tolerance": _NUM,
+        **_TOLERANCES,
+    },
+    "heading-sweep": {
+        "model": _CHOICE,
+        **_TREE,
+        "headings": _LIST,
+        "pitch_deg": _NUM,
+        "period": _NUM,
+        **_SEA,
+        "duration": _NUM,
+        "transient": _NUM,
+        "c_pto": _NUM,
+        **_TOLERANCES,
     },
     "sweep-pto": {
         "model": _CHOICE,
@@ -189,6 +224,20 @@ def _values(keyword: str, kind: int, v: Any) -> List[str]:
         if not isinstance(v, Mapping):
             raise TypeError(f"{keyword}: expected a dict of name to value, found {v!r}")
         return [f"{flag}={k}={_number(keyword, x)}" for k, x in v.items()]
+    if kind == _BOUNDS:
+        if isinstance(v, Mapping):
+            items = []
+            for name, b in v.items():
+                try:
+                    parts = [_number(keyword, x) for x in b]
+                except TypeError:
+                    raise TypeError(f"{keyword}: expected (lo, hi) or (lo, hi, start) for {name!r}, found {b!r}") from None
+                items.append(":".join([str(name)] + parts))
+        elif isinstance(v, str):
+            items = [v]
+        else:
+            items = list(v)
+        return [f"{flag}={text}" for text in items]
     if kind == _STATE and not isinstance(v, str):
         try:
             a, b = v
@@ -566,6 +615,80 @@ def continuation(
     given = dict(locals())
     given.pop("spec")
     return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("continuation", given, ["--json"]))))
+
+
+def optimize(
+    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    *,
+    vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
+    objective: Optional[str] = None,
+    margin_delta: Optional[float] = None,
+    roll_deg: Optional[float] = None,
+    pitch_deg: Optional[float] = None,
+    yaw_deg: Optional[float] = None,
+    period: Optional[float] = None,
+    c_pto: Optional[float] = None,
+    pto_law: Optional[str] = None,
+    k_pto: Optional[float] = None,
+    max_torque: Optional[float] = None,
+    max_power: Optional[float] = None,
+    coulomb_torque: Optional[float] = None,
+    coulomb_rate: Optional[float] = None,
+    transient_periods: Optional[int] = None,
+    window_periods: Optional[int] = None,
+    max_iters: Optional[int] = None,
+    tolerance: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    model: Optional[str] = None,
+) -> StudyResult:
+    """The largest mean power of one harmonic case over design variables within bounds,
+    as ``gyro-sim optimize --json`` (docs/cli.md §17, docs/pto.md §3).
+
+    ``vary``: ``{"c_pto": (0, 20000), "k_pto": (-1e4, 3e4, 0)}`` (bounds and an optional
+    start), or the flag's texts ``["c_pto:0:20000"]``. Defaults (None):
+    ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``), the law of
+    :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
+    """
+    given = dict(locals())
+    given.pop("spec")
+    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("optimize", given, ["--json"]))))
+
+
+def heading_sweep(
+    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    *,
+    headings: Union[None, str, float, Sequence[float]] = None,
+    pitch_deg: Optional[float] = None,
+    period: Optional[float] = None,
+    waves: Optional[str] = None,
+    wave_height: Optional[float] = None,
+    hs: Optional[float] = None,
+    tp: Optional[float] = None,
+    gamma: Optional[float] = None,
+    spreading: Optional[float] = None,
+    seed: Optional[int] = None,
+    components: Optional[int] = None,
+    duration: Optional[float] = None,
+    transient: Optional[float] = None,
+    c_pto: Optional[float] = None,
+    coordinate: Optional[str] = None,
+    q0: Optional[Mapping[str, float]] = None,
+    wave_moment: Optional[Mapping[str, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    model: Optional[str] = None,
+) -> StudyResult:
+    """The mean PTO power against the waves' heading, as ``gyro-sim heading-sweep --json``
+    (docs/cli.md §16): a hull's sea (the wave keywords of :func:`simulate`) turned to each
+    heading, or a prescribed platform's wave slope ``pitch_deg`` split into pitch and roll.
+
+    Defaults (None): ``headings="0:90:15"`` (degrees), ``pitch_deg=8``, ``duration=300``,
+    ``transient=100`` (s).
+    """
+    given = dict(locals())
+    given.pop("spec")
+    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("heading-sweep", given, ["--json"]))))
 
 
 def sweep_pto(
