@@ -867,6 +867,9 @@ pub struct PtoSummary {
     pub max_power_w: f64,
     /// Energy absorbed, J.
     pub energy_j: f64,
+    /// The PTO's metrics (docs/pto.md §2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<crate::pto::PtoMetrics>,
 }
 
 impl Summary {

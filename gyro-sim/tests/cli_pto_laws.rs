@@ -177,3 +177,37 @@ fn bad_law_flags_exit_2_naming_the_flag() {
         o.stderr
     );
 }
+
+#[test]
+fn a_tree_run_reports_each_joints_metrics() {
+    let spec = workspace_file("model-spec/specs/twin-gyro.toml");
+    let o = run(&[
+        "simulate",
+        "--spec",
+        s(&spec),
+        "--duration",
+        "20",
+        "--period",
+        "5",
+        "--c-pto",
+        "4000",
+        "--json",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let mut with_pto = 0;
+    for c in v["coordinates"].as_array().unwrap() {
+        let Some(pto) = c["pto"].as_object() else {
+            continue;
+        };
+        with_pto += 1;
+        let (metric, meter) = (
+            pto["metrics"]["mean_power_w"].as_f64().unwrap(),
+            pto["mean_power_w"].as_f64().unwrap(),
+        );
+        assert!((metric / meter - 1.0).abs() < 1e-6, "{c}");
+        assert_eq!(pto["metrics"]["law"], "damper");
+    }
+    assert_eq!(with_pto, 2);
+    assert_eq!(v["pto_metrics"]["law"], "damper");
+}

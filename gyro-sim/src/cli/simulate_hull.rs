@@ -463,6 +463,8 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
                     mean_power_w: m.mean_w(),
                     max_power_w: m.max_w(),
                     energy_j: m.energy_j(),
+                    // Not measured on a hull yet (docs/pto.md §4).
+                    metrics: None,
                 }
             }),
         })

@@ -412,6 +412,8 @@ struct TreeReport {
     end_q_dot: Vec<f64>,
     stats: gyro_engine::integrate::Stats,
     meters: Vec<PowerMeter>,
+    /// The PTO metrics of each joint's PTO (as `meters`).
+    metrics: Vec<gyro_engine::pto::PtoMeter>,
     max_total_w: f64,
     max_reaction_nm: [f64; 3],
     flavour: &'static str,
@@ -560,6 +562,15 @@ where
         .enumerate()
         .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
         .collect();
+    let mut metrics: Vec<gyro_engine::pto::PtoMeter> = p
+        .coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| gyro_engine::pto::PtoMeter::on_coordinate(p.pto[k].into(), i, N + i))
+        })
+        .collect();
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
     let mut max_total_w = total_power::<N>(p, cfg.t0, &cfg.y0);
     let mut max_reaction_nm = reaction_at(model, waves, &cfg, cfg.t0, &cfg.y0).map(f64::abs);
@@ -583,7 +594,7 @@ where
         model,
         waves,
         &cfg,
-        &mut (&mut meters, &mut each_step, &mut grid),
+        &mut (&mut meters, &mut metrics, &mut each_step, &mut grid),
     );
     progress.finish();
     let end: Outcome<S> = result.map_err(|e| match e {
@@ -606,6 +617,7 @@ where
         end_q_dot: end.y[N..].to_vec(),
         stats: end.stats,
         meters,
+        metrics,
         max_total_w,
         max_reaction_nm,
         flavour: model.flavour_name(),
@@ -672,6 +684,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
                     mean_power_w: m.mean_w(),
                     max_power_w: m.max_w(),
                     energy_j: m.energy_j(),
+                    metrics: Some(r.metrics[j].metrics()),
                 }
             }),
         })
@@ -703,7 +716,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         provenance: super::provenance(p.source.clone(), p.model.name(), r.flavour),
         coordinates: Some(coordinates),
         max_reaction_nm: Some(r.max_reaction_nm),
-        pto_metrics: None,
+        pto_metrics: p.coordinates[k].pto.map(|j| r.metrics[j].metrics()),
     }
 }
 
