@@ -458,7 +458,8 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
     let n = p.coordinates.len();
     let k = p.chosen;
     let ends = (&r.end_y[..n], &r.end_y[n..]);
-    let coordinates = coordinate_summaries(&p.coordinates, &p.pto, &r.meters, ends, p.duration);
+    let coordinates =
+        coordinate_summaries(&p.coordinates, &p.pto, (&r.meters, None), ends, p.duration);
     let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
     Summary {
         model: p.model.name(),

@@ -412,6 +412,8 @@ struct TreeReport {
     end_q_dot: Vec<f64>,
     stats: gyro_engine::integrate::Stats,
     meters: Vec<PowerMeter>,
+    /// The PTO metrics of each joint's PTO (as `meters`).
+    metrics: Vec<gyro_engine::pto::PtoMeter>,
     max_total_w: f64,
     max_reaction_nm: [f64; 3],
     flavour: &'static str,
@@ -560,6 +562,15 @@ where
         .enumerate()
         .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
         .collect();
+    let mut metrics: Vec<gyro_engine::pto::PtoMeter> = p
+        .coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| gyro_engine::pto::PtoMeter::on_coordinate(p.pto[k].into(), i, N + i))
+        })
+        .collect();
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
     let mut max_total_w = total_power::<N>(p, cfg.t0, &cfg.y0);
     let mut max_reaction_nm = reaction_at(model, waves, &cfg, cfg.t0, &cfg.y0).map(f64::abs);
@@ -583,7 +594,7 @@ where
         model,
         waves,
         &cfg,
-        &mut (&mut meters, &mut each_step, &mut grid),
+        &mut (&mut meters, &mut metrics, &mut each_step, &mut grid),
     );
     progress.finish();
     let end: Outcome<S> = result.map_err(|e| match e {
@@ -606,6 +617,7 @@ where
         end_q_dot: end.y[N..].to_vec(),
         stats: end.stats,
         meters,
+        metrics,
         max_total_w,
         max_reaction_nm,
         flavour: model.flavour_name(),
@@ -655,11 +667,12 @@ fn pto_text(p: &TreePlan) -> String {
 }
 
 /// Each coordinate's end state `q`, `q_dot` and, for a joint, its PTO's law over the run
-/// of `duration` s and what its meter measured (a tree's run or a hull's).
+/// of `duration` s and what its meters measured (a tree's run or a hull's; a hull's PTO
+/// metrics are not measured yet, docs/pto.md §4).
 pub(super) fn coordinate_summaries(
     coordinates: &[Coordinate],
     laws: &[PtoLaw],
-    meters: &[PowerMeter],
+    (meters, metrics): (&[PowerMeter], Option<&[gyro_engine::pto::PtoMeter]>),
     (q, q_dot): (&[f64], &[f64]),
     duration: f64,
 ) -> Vec<CoordinateSummary> {
@@ -677,6 +690,7 @@ pub(super) fn coordinate_summaries(
                     mean_power_w: m.mean_w(),
                     max_power_w: m.max_w(),
                     energy_j: m.energy_j(),
+                    metrics: metrics.map(|m| m[j].metrics()),
                 }
             }),
         })
@@ -721,7 +735,13 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
     let k = p.chosen;
     let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
     let ends = (&r.end_q[..], &r.end_q_dot[..]);
-    let coordinates = coordinate_summaries(&p.coordinates, &p.pto, &r.meters, ends, p.duration);
+    let coordinates = coordinate_summaries(
+        &p.coordinates,
+        &p.pto,
+        (&r.meters, Some(&r.metrics)),
+        ends,
+        p.duration,
+    );
     Summary {
         model: p.model.name(),
         flavour: r.flavour,
@@ -750,7 +770,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         coordinates: Some(coordinates),
         max_reaction_nm: Some(r.max_reaction_nm),
         energy: None,
-        pto_metrics: None,
+        pto_metrics: p.coordinates[k].pto.map(|j| r.metrics[j].metrics()),
     }
 }
 
