@@ -14,7 +14,7 @@ use super::waves::{Sea, WaveField};
 use crate::excitation::Excitation;
 use crate::integrate::{IntegrateError, Observer, Outcome, Projected, Step};
 use crate::model::Dynamics;
-use crate::simulate::tree::TreeRunError;
+use crate::simulate::coordinate::{joint_damping, put_coordinate, seen_through};
 use crate::simulate::{DynCoordinate, OneCoordinate, RunConfig};
 
 /// A hull of N coordinates (free rotations, then joints) with a state of P numbers, in
@@ -57,22 +57,16 @@ where
         let waves = WaveField::new(&sea, &self.hydro).map_err(|e| {
             IntegrateError::InvalidArgument(format!("regular waves of period {period} s: {e}"))
         })?;
+        let damping = joint_damping(cfg, "hull")?;
         let (k, n) = (self.k, N);
         let mut y0 = self.base.clone();
-        y0[k] = cfg.y0[0];
-        y0[n + k] = cfg.y0[1];
-        if !cfg.pto.is_damper() {
-            return Err(IntegrateError::InvalidArgument(format!(
-                "the {} PTO law is for one-coordinate models; a hull's joints take the damper",
-                cfg.pto.control.name()
-            )));
-        }
+        put_coordinate(&mut y0, k, n, cfg.y0);
         let joints = N - self.hydro.rotations.len();
         let hull = HullRunConfig {
             t0: cfg.t0,
             t_end: cfg.t_end,
             y0,
-            pto: vec![cfg.pto.damping; joints],
+            pto: vec![damping; joints],
             locked: self.locked.clone(),
             integrator: cfg.integrator,
         };
@@ -80,18 +74,8 @@ where
             idx: [k, n + k],
             inner: |step: &Step<'_>| observer.observe(step),
         };
-        let end = run_hull::<D, _, N, P>(&self.model, &self.hydro, &waves, &hull, &mut projected)
-            .map_err(|e| match e {
-            TreeRunError::Loads(msg) => IntegrateError::InvalidArgument(msg),
-            TreeRunError::Integrate(e) => e,
-        })?;
-        Ok(Outcome {
-            t: end.t,
-            y: [end.y[k], end.y[n + k]],
-            stopped_early: end.stopped_early,
-            h_next: end.h_next,
-            stats: end.stats,
-        })
+        let end = run_hull::<D, _, N, P>(&self.model, &self.hydro, &waves, &hull, &mut projected)?;
+        Ok(seen_through(&end, k, n))
     }
 }
 

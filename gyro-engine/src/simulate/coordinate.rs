@@ -12,6 +12,7 @@ use crate::equations::Equations;
 use crate::excitation::Excitation;
 use crate::integrate::{IntegrateError, Observer, Outcome, Projected, Step};
 use crate::model::{Dynamics, EquationOfMotion};
+use crate::pto::PtoLaw;
 
 /// A system run through one chosen coordinate `[q_k, q̇_k]`.
 pub trait OneCoordinate: Sync {
@@ -90,21 +91,15 @@ where
         E: Excitation + ?Sized,
         O: Observer,
     {
-        if !cfg.pto.is_damper() {
-            return Err(IntegrateError::InvalidArgument(format!(
-                "the {} PTO law is for one-coordinate models; a tree's joints take the damper",
-                cfg.pto.control.name()
-            )));
-        }
+        let damping = joint_damping(cfg, "tree")?;
         let (k, n) = (self.k, N);
         let mut y0 = self.base;
-        y0[k] = cfg.y0[0];
-        y0[n + k] = cfg.y0[1];
+        put_coordinate(&mut y0, k, n, cfg.y0);
         let tree = TreeRunConfig::<S> {
             t0: cfg.t0,
             t_end: cfg.t_end,
             y0,
-            pto: vec![cfg.pto.damping; self.ptos],
+            pto: vec![damping; self.ptos],
             wave: WaveMoments {
                 amplitude: self.wave_amplitude.clone(),
                 period: excitation.forcing_period(cfg.t0),
@@ -117,18 +112,49 @@ where
             idx: [k, n + k],
             inner: |step: &Step<'_>| observer.observe(step),
         };
-        let end =
-            run_tree(&self.model, excitation, &tree, &mut projected).map_err(|e| match e {
-                TreeRunError::Loads(msg) => IntegrateError::InvalidArgument(msg),
-                TreeRunError::Integrate(e) => e,
-            })?;
-        Ok(Outcome {
-            t: end.t,
-            y: [end.y[k], end.y[n + k]],
-            stopped_early: end.stopped_early,
-            h_next: end.h_next,
-            stats: end.stats,
-        })
+        let end = run_tree(&self.model, excitation, &tree, &mut projected)
+            .map_err(IntegrateError::from)?;
+        Ok(seen_through(&end, k, n))
+    }
+}
+
+/// The damping law a multi-body run's joints take from a one-coordinate run's PTO: the
+/// damper only (the torque laws are for one-coordinate models; `what` names the model).
+pub(crate) fn joint_damping(cfg: &RunConfig, what: &str) -> Result<PtoLaw, IntegrateError> {
+    if cfg.pto.is_damper() {
+        Ok(cfg.pto.damping)
+    } else {
+        Err(IntegrateError::InvalidArgument(format!(
+            "the {} PTO law is for one-coordinate models; a {what}'s joints take the damper",
+            cfg.pto.control.name()
+        )))
+    }
+}
+
+/// Puts a one-coordinate run's `[ε0, ε̇0]` into the state `[q, q̇]` of n coordinates at
+/// coordinate k.
+pub(crate) fn put_coordinate(y: &mut [f64], k: usize, n: usize, y0: [f64; 2]) {
+    y[k] = y0[0];
+    y[n + k] = y0[1];
+}
+
+/// Where a multi-body run ended, seen through coordinate k of n.
+pub(crate) fn seen_through<const S: usize>(end: &Outcome<S>, k: usize, n: usize) -> Outcome {
+    Outcome {
+        t: end.t,
+        y: [end.y[k], end.y[n + k]],
+        stopped_early: end.stopped_early,
+        h_next: end.h_next,
+        stats: end.stats,
+    }
+}
+
+impl From<TreeRunError> for IntegrateError {
+    fn from(e: TreeRunError) -> Self {
+        match e {
+            TreeRunError::Loads(msg) => IntegrateError::InvalidArgument(msg),
+            TreeRunError::Integrate(e) => e,
+        }
     }
 }
 
