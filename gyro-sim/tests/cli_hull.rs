@@ -1,5 +1,6 @@
 //! End-to-end tests of a hull with BEM data (docs/cli.md §3.6, §11): `simulate` with
-//! waves, its CSV's `eta`, the refusals, and `gyro-sim hydro`.
+//! waves, its CSV's `eta`, the refusals, `gyro-sim hydro`, and the studies in regular
+//! waves (`regime`, `sweep-pto`, `power-map` over wave heights).
 
 mod common;
 
@@ -392,7 +393,6 @@ fn studies_refuse_what_a_hull_cannot_take() {
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
         (vec!["attractors", "--spec", &spec], &["attractors", "BEM"]),
         (vec!["basins", "--spec", &spec], &["BEM"]),
-        (vec!["power-map", "--spec", &spec], &["power-map", "BEM"]),
         (vec!["chirp-map", "--spec", &spec], &["chirp-map", "BEM"]),
         (
             vec!["regime", "--spec", &spec, "--waves", "jonswap"],
@@ -423,5 +423,170 @@ fn studies_refuse_what_a_hull_cannot_take() {
         for w in words {
             assert!(o.stderr.contains(w), "{args:?}: no {w:?} in {}", o.stderr);
         }
+    }
+}
+
+/// The power map of a hull in regular waves, 2 periods × 2 heights of short ramps:
+/// for a linear hull the absorbed power goes as H² (the excitation, hence every motion,
+/// ∝ H), so doubling H should give about 4×; the gyro's reaction is nonlinear, so the
+/// test claims growth by more than the linear factor 2 and prints the ratio it finds.
+#[test]
+fn power_map_on_a_hull_is_over_wave_heights() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("map.csv");
+    let png = dir.path().join("map.png");
+    let o = run(&[
+        "power-map",
+        "--spec",
+        &iswec(),
+        "--waves",
+        "regular",
+        "--wave-heights",
+        "0.4,0.8",
+        "--heading",
+        "0",
+        "--periods",
+        "5,7",
+        "--ramp-periods",
+        "60",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&png),
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["wave_heights_m"], serde_json::json!([0.4, 0.8]));
+    assert_eq!(v["heading_deg"], 0.0);
+    assert!(v.get("amplitudes_deg").is_none(), "{v}");
+    assert_eq!(v["coordinate"], "gimbal_a");
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    let at = |i: usize, key: &str| points[i][key].as_f64().unwrap();
+    for (i, (t, h)) in [(5.0, 0.4), (5.0, 0.8), (7.0, 0.4), (7.0, 0.8)]
+        .into_iter()
+        .enumerate()
+    {
+        assert_eq!((at(i, "period_s"), at(i, "wave_height_m")), (t, h));
+    }
+    for (period, i) in [(5.0, 0), (7.0, 2)] {
+        let (low, high) = (at(i, "best_mean_power_w"), at(i + 1, "best_mean_power_w"));
+        let ratio = high / low;
+        eprintln!(
+            "T = {period} s: best mean power {low:.1} W at H = 0.4 m, {high:.1} W at 0.8 m, ratio {ratio:.3} (linear hull: 4)"
+        );
+        assert!(
+            low > 0.0 && ratio > 2.0,
+            "T = {period} s: {low} W → {high} W"
+        );
+    }
+    let text = fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("period_s,wave_height_m,best_mean_power_w,optimal_c_pto")
+    );
+    assert!(lines.next().unwrap().starts_with("5.0,0.4,"), "{text}");
+    assert_eq!(lines.count(), 3);
+    assert!(fs::metadata(&png).unwrap().len() > 0);
+}
+
+/// One case of a hull's power map is `sweep-pto --ramp` on the same hull, period, wave
+/// height and ramp: both are the engine's one `ramp_sweep`, so the optimum is the same to
+/// the last bit.
+#[test]
+fn a_hulls_power_map_case_is_its_sweep_pto_ramp() {
+    let spec = iswec();
+    let o = run(&[
+        "power-map",
+        "--spec",
+        &spec,
+        "--wave-heights",
+        "0.8",
+        "--periods",
+        "6",
+        "--ramp-periods",
+        "60",
+        "--c-max",
+        "12000",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let map: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let point = &map["points"][0];
+    let o = run(&[
+        "sweep-pto",
+        "--spec",
+        &spec,
+        "--wave-height",
+        "0.8",
+        "--period",
+        "6",
+        "--c-range",
+        "0:12000",
+        "--steps",
+        "2",
+        "--transient-periods",
+        "2",
+        "--window-periods",
+        "2",
+        "--lyapunov-periods",
+        "0",
+        "--ramp",
+        "--ramp-periods",
+        "60",
+        "--json",
+        "-q",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let sweep: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let optimum = &sweep["ramp"]["optimum"];
+    assert!(point["best_mean_power_w"].as_f64().unwrap() > 0.0, "{map}");
+    assert_eq!(
+        point["best_mean_power_w"], optimum["mean_power_w"],
+        "{sweep}"
+    );
+    assert_eq!(point["optimal_c_pto"], optimum["c_pto"]);
+}
+
+/// A hull's power map takes wave heights, not pitch amplitudes, and a prescribed
+/// platform's the other way round; case lists refuse a hull (exit 2, naming the flag).
+#[test]
+fn power_map_refuses_the_other_kinds_axis() {
+    let spec = iswec();
+    let cases: Vec<(Vec<&str>, &[&str])> = vec![
+        (
+            vec!["power-map", "--spec", &spec, "--amplitudes-deg", "8"],
+            &["--amplitudes-deg", "--wave-heights", "BEM"],
+        ),
+        (
+            vec!["power-map", "--wave-heights", "1"],
+            &["--wave-heights", "BEM", "prescribed"],
+        ),
+        (vec!["power-map", "--heading", "30"], &["--heading", "BEM"]),
+        (
+            vec!["power-map", "--spec", &spec, "--wave-heights", "0.5,0"],
+            &["--wave-heights", "> 0"],
+        ),
+        (
+            vec!["power-map", "--spec", &spec, "--periods", "5,40"],
+            &["--periods", "BEM data"],
+        ),
+        (
+            vec!["power-map", "--spec", &spec, "--waves", "jonswap"],
+            &["--waves", "jonswap"],
+        ),
+        (
+            vec!["cases", "power-map", "--spec", &spec, "--periods", "5"],
+            &["cases power-map", "BEM"],
+        ),
+    ];
+    for (mut args, words) in cases {
+        args.push("-q");
+        let o = run(&args);
+        usage(&o, words);
     }
 }

@@ -36,7 +36,9 @@ pub use optimize::{
     Bound, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness,
     Variable, optimize,
 };
-pub use power_map::{PowerMapOptions, PowerPoint, power_map, power_point};
+pub use power_map::{
+    PowerMapOptions, PowerPoint, hull_power_map, hull_power_point, power_map, power_point,
+};
 pub use regime::{RegimeOptions, RegimeReport, SteadyState, regime};
 pub use sweep::{
     RampOptimum, RampPoint, RampSweep, SweepOptimum, best, optimum, ramp_sweep, sweep_fixed,

@@ -1,9 +1,11 @@
 //! The map of the best mean power (`gyro-sim power-map`, the paper's Fig. 14): for every
-//! harmonic case of a grid of periods × amplitudes, one slow c_PTO ramp, its optimum.
+//! harmonic case of a grid of periods × amplitudes, one slow c_PTO ramp, its optimum. A
+//! hull with BEM data is mapped over periods × wave heights instead: the same ramp, the
+//! hull in regular waves of each height ([`hull_power_map`]).
 
 use super::regime::RegimeOptions;
 use super::sweep::ramp_sweep;
-use super::{Progress, StudyError};
+use super::{Progress, StudyError, SweepOptimum};
 use crate::excitation::Harmonic;
 use crate::simulate::OneCoordinate;
 use serde::{Deserialize, Serialize};
@@ -37,12 +39,42 @@ impl Default for PowerMapOptions {
 pub struct PowerPoint {
     /// Forcing period, s.
     pub period_s: f64,
-    /// Pitch amplitude θ_a, degrees.
+    /// Pitch amplitude θ_a, degrees (0 on a hull: its pitch is not prescribed).
     pub amplitude_deg: f64,
+    /// A hull's regular wave height H, crest to trough, m (absent for prescribed motion,
+    /// whose output is unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_height_m: Option<f64>,
     /// The largest 24-period moving mean power along the ramp, W.
     pub best_mean_power_w: f64,
     /// The c_PTO where it occurs, N m s/rad.
     pub optimal_c_pto: f64,
+}
+
+/// The optimum of one slow ramp 0 → c_max over `excitation` (0 W at c_PTO 0 when no
+/// window is a candidate).
+fn ramp_optimum<R: OneCoordinate + ?Sized>(
+    model: &R,
+    excitation: &Harmonic,
+    opts: &PowerMapOptions,
+) -> Result<SweepOptimum, StudyError> {
+    let ropts = RegimeOptions {
+        rtol: opts.rtol,
+        atol: opts.atol,
+        ..RegimeOptions::default()
+    };
+    let ramp = ramp_sweep(
+        model,
+        excitation,
+        0.0,
+        opts.c_max,
+        opts.ramp_periods,
+        &ropts,
+    )?;
+    Ok(ramp.optimum.unwrap_or(SweepOptimum {
+        c_pto: 0.0,
+        mean_power_w: 0.0,
+    }))
 }
 
 /// The ramp optimum of one harmonic pitch case.
@@ -53,19 +85,11 @@ pub fn power_point<R: OneCoordinate + ?Sized>(
     opts: &PowerMapOptions,
 ) -> Result<PowerPoint, StudyError> {
     let exc = Harmonic::from_degrees([0.0, amplitude_deg, 0.0], period)?;
-    let ropts = RegimeOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..RegimeOptions::default()
-    };
-    let ramp = ramp_sweep(model, &exc, 0.0, opts.c_max, opts.ramp_periods, &ropts)?;
-    let best = ramp.optimum.unwrap_or(super::SweepOptimum {
-        c_pto: 0.0,
-        mean_power_w: 0.0,
-    });
+    let best = ramp_optimum(model, &exc, opts)?;
     Ok(PowerPoint {
         period_s: period,
         amplitude_deg,
+        wave_height_m: None,
         best_mean_power_w: best.mean_power_w,
         optimal_c_pto: best.c_pto,
     })
@@ -81,4 +105,82 @@ pub fn power_map<R: OneCoordinate + ?Sized>(
 ) -> Result<Vec<PowerPoint>, StudyError> {
     let cases = super::grid(periods, amplitudes_deg);
     super::par_cases(&cases, progress, |&(p, a)| power_point(model, p, a, opts))
+}
+
+/// The ramp optimum of a hull in regular waves of height `height_m` at `period`: `hull`
+/// is the hull in those waves (`crate::hull::coordinate::HullCoordinate` holds the
+/// height and heading); the harmonic excitation handed to it is its clock only, the
+/// wave's period, with no prescribed motion.
+pub fn hull_power_point<R: OneCoordinate + ?Sized>(
+    hull: &R,
+    period: f64,
+    height_m: f64,
+    opts: &PowerMapOptions,
+) -> Result<PowerPoint, StudyError> {
+    let clock = Harmonic::from_degrees([0.0; 3], period)?;
+    let best = ramp_optimum(hull, &clock, opts)?;
+    Ok(PowerPoint {
+        period_s: period,
+        amplitude_deg: 0.0,
+        wave_height_m: Some(height_m),
+        best_mean_power_w: best.mean_power_w,
+        optimal_c_pto: best.c_pto,
+    })
+}
+
+/// Every case of `periods × heights_m`, in parallel, period-major in input order:
+/// `hulls[j]` is the hull in regular waves of height `heights_m[j]`.
+///
+/// # Panics
+///
+/// If `hulls` and `heights_m` differ in length (a caller's bug).
+pub fn hull_power_map<R: OneCoordinate + Sync + ?Sized>(
+    hulls: &[&R],
+    heights_m: &[f64],
+    periods: &[f64],
+    opts: &PowerMapOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<PowerPoint>, StudyError> {
+    assert_eq!(hulls.len(), heights_m.len(), "one hull per wave height");
+    let index: Vec<usize> = (0..heights_m.len()).collect();
+    let cases = super::grid(periods, &index);
+    super::par_cases(&cases, progress, |&(p, j)| {
+        hull_power_point(hulls[j], p, heights_m[j], opts)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(wave_height_m: Option<f64>) -> PowerPoint {
+        PowerPoint {
+            period_s: 5.0,
+            amplitude_deg: if wave_height_m.is_some() { 0.0 } else { 8.0 },
+            wave_height_m,
+            best_mean_power_w: 1234.5,
+            optimal_c_pto: 4750.0,
+        }
+    }
+
+    /// A prescribed case serializes as before the hulls (no `wave_height_m`), so the
+    /// maps and figures already written stay byte-identical; both read back.
+    #[test]
+    fn power_map_points_keep_the_prescribed_form() {
+        let text = serde_json::to_string(&point(None)).unwrap();
+        assert_eq!(
+            text,
+            r#"{"period_s":5.0,"amplitude_deg":8.0,"best_mean_power_w":1234.5,"optimal_c_pto":4750.0}"#
+        );
+        assert_eq!(
+            serde_json::from_str::<PowerPoint>(&text).unwrap(),
+            point(None)
+        );
+        let hull = serde_json::to_string(&point(Some(1.5))).unwrap();
+        assert!(hull.contains(r#""wave_height_m":1.5"#), "{hull}");
+        assert_eq!(
+            serde_json::from_str::<PowerPoint>(&hull).unwrap(),
+            point(Some(1.5))
+        );
+    }
 }

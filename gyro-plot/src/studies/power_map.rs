@@ -1,6 +1,6 @@
-//! `gyro-sim power-map --plot`: heat maps over forcing period × pitch amplitude of the
-//! best mean power (kW) and of the optimal c_PTO (N m s/rad), with colour bars — drawn as
-//! Fig. 14 is ([`draw::heat_map`]).
+//! `gyro-sim power-map --plot`: heat maps over forcing period × pitch amplitude (a hull's:
+//! × wave height) of the best mean power (kW) and of the optimal c_PTO (N m s/rad), with
+//! colour bars — drawn as Fig. 14 is ([`draw::heat_map`]).
 
 use std::path::Path;
 
@@ -16,8 +16,10 @@ pub const SIZE: (u32, u32) = (1600, 1200);
 pub struct PowerMapPlot {
     /// The grid's periods, ascending, s.
     pub periods: Vec<f64>,
-    /// The grid's amplitudes, ascending, degrees.
+    /// The grid's amplitudes, ascending, degrees (a hull's wave heights, m).
     pub amplitudes: Vec<f64>,
+    /// What the second axis is: the pitch amplitude, or a hull's wave height.
+    pub y_desc: &'static str,
     /// The best mean power of each case, kW.
     pub power_kw: Vec<Cell>,
     /// The optimal c_PTO of each case, N m s/rad (no value where the ramp found no power).
@@ -32,18 +34,34 @@ fn axis(v: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
-/// The plot's data from the command's `points`: a cell per case at (period, amplitude).
-/// A case whose ramp found no power (best mean power 0, where the engine reports c_PTO 0)
-/// has no optimal c_PTO.
+/// The second axis of prescribed motion.
+pub const AMPLITUDE_AXIS: &str = "pitch amplitude θ_a (°)";
+
+/// The second axis of a hull in regular waves.
+pub const WAVE_HEIGHT_AXIS: &str = "wave height H (m)";
+
+/// The plot's data from the command's `points`: a cell per case at (period, amplitude),
+/// or at (period, wave height) when every point is a hull's. A case whose ramp found no
+/// power (best mean power 0, where the engine reports c_PTO 0) has no optimal c_PTO.
 pub fn compute(points: &[PowerPoint]) -> PowerMapPlot {
+    let hull = !points.is_empty() && points.iter().all(|p| p.wave_height_m.is_some());
+    let y = |p: &PowerPoint| match p.wave_height_m {
+        Some(h) if hull => h,
+        _ => p.amplitude_deg,
+    };
     let cell = |p: &PowerPoint, value: f64| Cell {
         x: p.period_s,
-        y: p.amplitude_deg,
+        y: y(p),
         value,
     };
     PowerMapPlot {
         periods: axis(points.iter().map(|p| p.period_s)),
-        amplitudes: axis(points.iter().map(|p| p.amplitude_deg)),
+        amplitudes: axis(points.iter().map(y)),
+        y_desc: if hull {
+            WAVE_HEIGHT_AXIS
+        } else {
+            AMPLITUDE_AXIS
+        },
         power_kw: points
             .iter()
             .map(|p| cell(p, PowerScale::KW.apply(p.best_mean_power_w)))
@@ -87,7 +105,7 @@ impl PowerMapPlot {
             xs: &self.periods,
             ys: &self.amplitudes,
             x_desc: "forcing period T (s)",
-            y_desc: "pitch amplitude θ_a (°)",
+            y_desc: self.y_desc,
             cells,
             range,
         }
@@ -128,6 +146,7 @@ mod tests {
         PowerPoint {
             period_s: t,
             amplitude_deg: a,
+            wave_height_m: None,
             best_mean_power_w: w,
             optimal_c_pto: c,
         }
@@ -152,6 +171,22 @@ mod tests {
         let [power, c] = d.maps();
         assert_eq!((power.range, c.range), ((0.0, 9.0), (3000.0, 6000.0)));
         assert_eq!(power.unit, "kW");
+        assert_eq!(power.y_desc, AMPLITUDE_AXIS);
+    }
+
+    /// A hull's points are placed and labelled by their wave height, not their
+    /// (unprescribed, 0) pitch amplitude.
+    #[test]
+    fn a_hulls_map_is_over_wave_heights() {
+        let hull = |t: f64, h: f64, w: f64| PowerPoint {
+            amplitude_deg: 0.0,
+            wave_height_m: Some(h),
+            ..point(t, 0.0, w, 4000.0)
+        };
+        let d = compute(&[hull(5.0, 0.5, 800.0), hull(5.0, 1.0, 3200.0)]);
+        assert_eq!(d.amplitudes, [0.5, 1.0]);
+        assert_eq!((d.power_kw[1].x, d.power_kw[1].y), (5.0, 1.0));
+        assert_eq!(d.maps()[0].y_desc, WAVE_HEIGHT_AXIS);
     }
 
     #[test]

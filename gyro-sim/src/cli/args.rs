@@ -722,7 +722,7 @@ mod tests {
 
 /// The sea for a hull with BEM data (`[platform.hull.hydro]`; docs/cli.md §3.6), shared
 /// by `simulate` and `hydro`.
-#[derive(Debug, Args)]
+#[derive(Debug, Default, Args)]
 pub struct WaveArgs {
     /// For a hull with BEM data: the sea, `regular` (height --wave-height, period
     /// --period, --heading) or `jonswap` (--hs, --tp, --gamma, --heading, --spreading,
@@ -914,7 +914,7 @@ impl WaveArgs {
 }
 
 /// A frequency inside the BEM data's band, or exit 2 naming the flag.
-fn in_band(flag: &str, omega: f64, band: (f64, f64)) -> Result<(), CliError> {
+pub fn in_band(flag: &str, omega: f64, band: (f64, f64)) -> Result<(), CliError> {
     if omega >= band.0 && omega <= band.1 {
         return Ok(());
     }

@@ -334,6 +334,12 @@ impl Group {
                 Command::PowerMap(mut a) => {
                     preload(&mut a.spec)?;
                     let p = power_map::prepare(&a)?;
+                    if p.is_hull() {
+                        return Err(CliError::Usage(format!(
+                            "cases power-map: expected a spec without BEM data ([platform.hull.hydro]), found {}, a hull with BEM data (its maps run whole: gyro-sim power-map --wave-heights)",
+                            p.loaded.origin
+                        )));
+                    }
                     let tree = std::mem::replace(&mut a.tree, empty_tree());
                     (Prepared::PowerMap(p), tree)
                 }

@@ -11,6 +11,7 @@ use gyro_engine::equations::{Jacobian, ModelKind};
 use gyro_engine::hull::HullHydro;
 use gyro_engine::hull::coordinate::HullCoordinate;
 use gyro_engine::hull::run::HULL_STATES;
+use gyro_engine::hull::waves::WaveField;
 use gyro_engine::model::{Dynamics, TreeVisitor};
 use gyro_engine::output::WavesSummary;
 use gyro_engine::provenance::{Provenance, SpecSource};
@@ -103,7 +104,7 @@ pub fn load_study_in(
         return match sea {
             Some(sea) => load_hull(spec.model, tree, read, command, sea),
             None => Err(CliError::Usage(format!(
-                "{command}: expected a spec without BEM data ([platform.hull.hydro]), found {}, a hull with BEM data (simulate, regime, sweep-pto and heading-sweep take its --waves)",
+                "{command}: expected a spec without BEM data ([platform.hull.hydro]), found {}, a hull with BEM data (simulate, regime, sweep-pto, power-map and heading-sweep take its --waves)",
                 read.origin
             ))),
         };
@@ -159,8 +160,64 @@ fn load_hull(
     command: &str,
     sea: HullSea<'_>,
 ) -> Result<StudyLoaded, CliError> {
-    require_full(model, &read)?;
-    if sea.waves.waves.as_deref() == Some("jonswap") {
+    let hydro = hull_hydro(model, tree, &read, command, sea.waves)?;
+    let built = sea.waves.build(sea.period, band(&hydro))?;
+    let setup = TreeSetup::new(&read.spec, tree, [0.0, 0.0], false)?;
+    hull_in(model, &read, &setup, hydro, built.summary)
+}
+
+/// A hull with BEM data, one model per wave height: `heights[j]`'s is the hull in regular
+/// waves of that height and `waves`'s heading (`--waves` and `--heading` only are read
+/// from it), at every period of `periods` (each within the data's frequencies, or exit 2
+/// naming `periods_flag`). The spec is read once, its files loaded and fitted once.
+pub fn load_hull_heights(
+    spec: &SpecArgs,
+    tree: &TreeArgs,
+    command: &str,
+    waves: &WaveArgs,
+    heights: &[f64],
+    (periods_flag, periods): (&str, &[f64]),
+) -> Result<Vec<StudyLoaded>, CliError> {
+    let read = spec.read()?;
+    let hydro = hull_hydro(spec.model, tree, &read, command, waves)?;
+    let band = band(&hydro);
+    for &t in periods {
+        super::args::in_band(periods_flag, std::f64::consts::TAU / t, band)?;
+    }
+    let setup = TreeSetup::new(&read.spec, tree, [0.0, 0.0], false)?;
+    let first = periods.first().copied().unwrap_or(std::f64::consts::TAU);
+    heights
+        .iter()
+        .map(|&h| {
+            let at = WaveArgs {
+                wave_height: Some(super::args::Num {
+                    value: h,
+                    text: h.to_string(),
+                }),
+                waves: waves.waves.clone(),
+                heading: waves.heading.clone(),
+                ..WaveArgs::default()
+            };
+            let built = at.build(first, band)?;
+            // A heading the data does not cover fails here, not in the first case's run.
+            WaveField::new(&built.sea, &hydro)
+                .map_err(|e| CliError::Usage(format!("--heading: {e}")))?;
+            hull_in(spec.model, &read, &setup, hydro.clone(), built.summary)
+        })
+        .collect()
+}
+
+/// The checks of a hull study's flags (the full model, regular waves, no
+/// `--wave-moment`), then its BEM data loaded and fitted.
+fn hull_hydro(
+    model: ModelKind,
+    tree: &TreeArgs,
+    read: &ReadSpec,
+    command: &str,
+    waves: &WaveArgs,
+) -> Result<HullHydro, CliError> {
+    require_full(model, read)?;
+    if waves.waves.as_deref() == Some("jonswap") {
         return Err(CliError::Usage(format!(
             "--waves: expected regular for {command} (the steady state of one harmonic case), found jonswap"
         )));
@@ -171,26 +228,38 @@ fn load_hull(
             read.origin
         )));
     }
-    let hydro = load_hydro(&read)?;
+    load_hydro(read)
+}
+
+/// The BEM data's frequencies, rad/s.
+fn band(hydro: &HullHydro) -> (f64, f64) {
     let w = &hydro.rotations[0].omega;
-    let built = sea.waves.build(sea.period, (w[0], w[w.len() - 1]))?;
-    let setup = TreeSetup::new(&read.spec, tree, [0.0, 0.0], false)?;
-    let summary = built.summary;
+    (w[0], w[w.len() - 1])
+}
+
+/// The hull in the regular waves of `summary`, seen through the chosen coordinate.
+fn hull_in(
+    model: ModelKind,
+    read: &ReadSpec,
+    setup: &TreeSetup,
+    hydro: HullHydro,
+    summary: WavesSummary,
+) -> Result<StudyLoaded, CliError> {
     let visit = BuildHull {
-        setup: &setup,
+        setup,
         hydro,
         height: summary.height_m,
         heading_deg: summary.heading_deg,
     };
-    let coordinate = visit_model(model, &read, visit)?;
+    let coordinate = visit_model(model, read, visit)?;
     Ok(StudyLoaded {
         model: StudyModel::Tree(coordinate),
         jacobian: None,
-        default_c_pto: chosen_damping(&read.spec, &setup),
+        default_c_pto: chosen_damping(&read.spec, setup),
         free: free_rotations(&read.spec),
         coordinate: Some(setup.coordinates[setup.chosen].name.clone()),
-        origin: read.origin,
-        source: read.source,
+        origin: read.origin.clone(),
+        source: read.source.clone(),
         sea: Some(summary),
     })
 }
