@@ -59,6 +59,18 @@ def test_bad_study_keywords_name_the_keyword():
         gyro.regime(spec_file("twin-gyro.toml"), coordinate="nope")
 
 
+def test_a_hull_power_map_is_over_wave_heights(cli_json):
+    path = spec_file("iswec-like.toml")
+    kw = dict(waves="regular", periods=[5, 7], wave_heights=[0.4, 0.8], ramp_periods=60, c_max=12000)
+    ours = gyro.power_map(path, **kw)
+    theirs = cli_json("power-map", "--spec", path, "--waves", "regular", "--periods", "5,7", "--wave-heights", "0.4,0.8", "--ramp-periods", "60", "--c-max", "12000")
+    assert without_run_details(ours) == without_run_details(theirs)
+    optional("xarray")
+    ds = ours.to_xarray()
+    assert dict(ds.sizes) == {"period_s": 2, "wave_height_m": 2}
+    assert float(ds["best_mean_power_w"].sel(period_s=5, wave_height_m=0.8)) == ours["points"][1]["best_mean_power_w"]
+
+
 def test_the_maps_as_xarray():
     xarray = optional("xarray")
     pm = gyro.power_map(periods=[4, 5, 6], amplitudes_deg=[6, 8], ramp_periods=60)

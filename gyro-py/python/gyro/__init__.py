@@ -192,6 +192,9 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         **_TREE,
         "periods": _LIST,
         "amplitudes_deg": _LIST,
+        "waves": _CHOICE,
+        "wave_heights": _LIST,
+        "heading": _NUM,
         "c_max": _NUM,
         "ramp_periods": _COUNT,
         **_TOLERANCES,
@@ -347,17 +350,20 @@ class PowerMap(StudyResult):
     """``power_map``'s result: the dict of ``gyro-sim power-map --json``."""
 
     def to_xarray(self):
-        """The map as an ``xarray.Dataset`` over ``period_s`` × ``amplitude_deg``:
-        ``best_mean_power_w`` (W) and ``optimal_c_pto`` (N m s/rad). Needs xarray."""
+        """The map as an ``xarray.Dataset`` over ``period_s`` × ``amplitude_deg`` (a hull's:
+        × ``wave_height_m``): ``best_mean_power_w`` (W) and ``optimal_c_pto`` (N m s/rad).
+        Needs xarray."""
         import numpy
         import xarray
 
         periods = list(self["periods_s"])
-        amps = list(self["amplitudes_deg"])
+        axis, unit = ("wave_height_m", "m") if "wave_heights_m" in self else ("amplitude_deg", "deg")
+        key = "wave_heights_m" if axis == "wave_height_m" else "amplitudes_deg"
+        amps = list(self[key])
         shape = (len(periods), len(amps))
         power = numpy.array([p["best_mean_power_w"] for p in self["points"]], dtype=float).reshape(shape)
         c_opt = numpy.array([p["optimal_c_pto"] for p in self["points"]], dtype=float).reshape(shape)
-        dims = ("period_s", "amplitude_deg")
+        dims = ("period_s", axis)
         return xarray.Dataset(
             {
                 "best_mean_power_w": (dims, power, {"units": "W", "long_name": "best 24-period mean power"}),
@@ -365,9 +371,9 @@ class PowerMap(StudyResult):
             },
             coords={
                 "period_s": ("period_s", numpy.array(periods, dtype=float), {"units": "s"}),
-                "amplitude_deg": ("amplitude_deg", numpy.array(amps, dtype=float), {"units": "deg"}),
+                axis: (axis, numpy.array(amps, dtype=float), {"units": unit}),
             },
-            attrs=_attrs(self, ("points", "periods_s", "amplitudes_deg")),
+            attrs=_attrs(self, ("points", "periods_s", key)),
         )
 
 
@@ -757,6 +763,9 @@ def power_map(
     *,
     periods: Union[None, str, float, Sequence[float]] = None,
     amplitudes_deg: Union[None, str, float, Sequence[float]] = None,
+    waves: Optional[str] = None,
+    wave_heights: Union[None, str, float, Sequence[float]] = None,
+    heading: Optional[float] = None,
     c_max: Optional[float] = None,
     ramp_periods: Optional[int] = None,
     coordinate: Optional[str] = None,
@@ -770,7 +779,9 @@ def power_map(
     ``gyro-sim power-map --json`` (docs/cli.md §7).
 
     Defaults (None): ``periods="3:15:0.5"``, ``amplitudes_deg="4:16:1"`` (list texts, or
-    numbers), ``c_max=20000``, ``ramp_periods=2000``.
+    numbers), ``c_max=20000``, ``ramp_periods=2000``. A hull with BEM data takes
+    ``waves="regular"``, ``wave_heights`` (m, default ``"0.5:3:0.5"``) and ``heading``
+    instead of ``amplitudes_deg``.
     """
     given = dict(locals())
     given.pop("spec")
