@@ -203,6 +203,13 @@ _FLAGS: Dict[str, Dict[str, int]] = {
 
 
 def _number(keyword: str, v: Any) -> str:
+    # The common cases first, by exact type: the ABC checks below cost more than the
+    # rest of building a command line.
+    t = type(v)
+    if t is float:
+        return repr(v)
+    if t is int or t is str:
+        return str(v)
     if isinstance(v, str):
         return v
     if isinstance(v, bool):

@@ -36,14 +36,16 @@ pub struct Columns {
 }
 
 impl Columns {
-    fn new(extra: &[String]) -> Columns {
+    /// Empty columns with room for `rows` samples: grown by doubling instead, the
+    /// columns of a long run would be copied and their pages touched twice over.
+    fn new(extra: &[String], rows: usize) -> Columns {
         let names: Vec<String> = CSV_HEADER
             .split(',')
             .map(str::to_owned)
             .chain(extra.iter().cloned())
             .collect();
         Columns {
-            values: vec![Vec::new(); names.len()],
+            values: (0..names.len()).map(|_| Vec::with_capacity(rows)).collect(),
             names,
         }
     }
@@ -67,6 +69,17 @@ impl Columns {
     }
 }
 
+/// The samples of a grid every `dt_out` over `[t0, t_end]`, its end included (a hint:
+/// capped at a million rows: past that, growing by doubling costs little).
+fn expected_rows(t0: f64, t_end: f64, dt_out: f64) -> usize {
+    let n = ((t_end - t0) / dt_out).floor() + 2.0;
+    if n.is_finite() && n > 0.0 {
+        n.min(1e6) as usize
+    } else {
+        0
+    }
+}
+
 /// What the outputs came to.
 pub enum Closed {
     /// Everything written: the CSV's rows, whether it went to a regular file, and the
@@ -82,13 +95,14 @@ pub enum Closed {
 
 impl RunOutputs {
     /// Opens `out` (CSV with `extra` columns after the contract's eight) and `plot`
-    /// over the run `[t0, t_end]`; with `keep`, the samples are also kept in memory.
+    /// over the run `[t0, t_end]`; with `keep = Some(dt_out)`, the samples (one every
+    /// `dt_out`) are also kept in memory.
     pub fn open(
         out: Option<&Path>,
         plot: Option<&Path>,
         extra: &[String],
         (t0, t_end): (f64, f64),
-        keep: bool,
+        keep: Option<f64>,
     ) -> Result<RunOutputs, CliError> {
         let usage_io = |flag: &str, path: &Path, e: std::io::Error| {
             CliError::Usage(format!("{flag}: cannot write {}: {e}", path.display()))
@@ -113,7 +127,7 @@ impl RunOutputs {
             to_stdout,
             plot_path: plot.map(Path::to_path_buf),
             out_path: out.map(Path::to_path_buf),
-            memory: keep.then(|| Columns::new(extra)),
+            memory: keep.map(|dt_out| Columns::new(extra, expected_rows(t0, t_end, dt_out))),
         })
     }
 
@@ -256,5 +270,31 @@ mod tests {
         assert!(e.to_string().contains("incomplete"), "{e}");
         std::fs::write(&p, b"").unwrap();
         assert!(check_png_complete(&p).is_err());
+    }
+
+    #[test]
+    fn kept_columns_have_room_for_every_sample_of_the_grid() {
+        use gyro_engine::integrate::{Dop853, GridSampler, Solver};
+        // The grid of a run's samples, as simulate takes them: its count must fit the
+        // room reserved, or the columns would be copied as they grow.
+        for (t_end, dt) in [(300.0, 0.01), (1.0, 0.3), (0.05, 0.01), (7.0, 7.0)] {
+            let mut rows = 0usize;
+            let mut grid = GridSampler::new(dt, |_t, _y: [f64; 2]| {
+                rows += 1;
+                ControlFlow::Continue(())
+            });
+            let mut sys = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+            Dop853::new(gyro_engine::integrate::Options::default())
+                .integrate(&mut sys, 0.0, [1.0, 0.0], t_end, &mut grid)
+                .unwrap();
+            let room = expected_rows(0.0, t_end, dt);
+            assert!(
+                room >= rows && room <= rows + 1,
+                "{t_end}/{dt}: {rows} rows, room {room}"
+            );
+        }
+        assert_eq!(expected_rows(0.0, 1e9, 1e-3), 1_000_000);
+        assert_eq!(expected_rows(0.0, 1e300, 1e-300), 0);
+        assert_eq!(expected_rows(0.0, f64::NAN, 0.01), 0);
     }
 }

@@ -137,7 +137,8 @@ pub struct Simulated {
     pub summary: Summary,
     /// The samples every `--dt-out`, as the CSV's columns (with `keep`).
     pub columns: Option<Columns>,
-    /// The human summary (printed without `--json`, `--out`, `--plot`).
+    /// The human summary (printed without `--json`, `--out`, `--plot`); empty with
+    /// `keep`, whose caller takes the summary and the samples instead.
     pub human: String,
     /// CSV rows written.
     pub rows: u64,
@@ -169,7 +170,11 @@ pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> 
     };
     let summary = summary(&plan, &report);
     Ok(Simulated {
-        human: human(&plan, &summary),
+        human: if keep {
+            String::new()
+        } else {
+            human(&plan, &summary)
+        },
         summary,
         columns: report.columns,
         rows: report.rows,
@@ -426,7 +431,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         plan.plot.as_deref(),
         &[],
         (run.t0, run.t_end),
-        keep,
+        keep.then_some(plan.dt_out),
     )?;
     let mut meter = PowerMeter::new(pto);
     let mut metrics = PtoMeter::new(pto);

@@ -143,7 +143,11 @@ pub fn run(
     let report = visit_model(a.spec.model, &read, Visit { plan: &plan, keep })??;
     let summary = summary(&plan, &report);
     Ok(Simulated {
-        human: human(&plan, &summary),
+        human: if keep {
+            String::new()
+        } else {
+            human(&plan, &summary)
+        },
         summary,
         columns: report.columns,
         rows: report.rows,
@@ -346,7 +350,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         p.plot.as_deref(),
         &extra_columns(p),
         (cfg.t0, cfg.t_end),
-        keep,
+        keep.then_some(p.dt_out),
     )?;
     let mut meters: Vec<PowerMeter> = p
         .coordinates

@@ -95,7 +95,11 @@ pub fn run(
     let report = visit_model(a.spec.model, &read, visitor)??;
     let summary = summary(&plan, &report);
     Ok(Simulated {
-        human: human(&plan, &summary),
+        human: if keep {
+            String::new()
+        } else {
+            human(&plan, &summary)
+        },
         summary,
         columns: report.columns,
         rows: report.rows,
@@ -554,7 +558,7 @@ where
         p.plot.as_deref(),
         &extra_columns(p),
         (cfg.t0, cfg.t_end),
-        keep,
+        keep.then_some(p.dt_out),
     )?;
     let mut meters: Vec<PowerMeter> = p
         .coordinates
