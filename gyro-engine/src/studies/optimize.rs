@@ -388,6 +388,9 @@ impl Problem<'_> {
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         let index = log.len();
         let (power, margin, error) = match result {
+            // A power that is not a number would make every comparison of the simplex
+            // false (argmin then stops with "unreachable point"): a failed run instead.
+            Ok((p, _)) if !p.is_finite() => (None, None, Some(format!("mean power {p}"))),
             Ok((p, m)) => (Some(p), m, None),
             Err(e) => (None, None, Some(e.to_string())),
         };
