@@ -37,6 +37,7 @@ pub mod model;
 pub mod output;
 pub mod periodic;
 pub mod provenance;
+pub mod series;
 pub mod pto;
 pub mod simulate;
 pub mod studies;

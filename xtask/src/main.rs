@@ -296,6 +296,8 @@ fn once_text(ops: codegen::expr::OpCount) -> String {
 }
 
 fn print_one_dof_counts(models: &codegen::models::Models) {
+    let series = codegen::emit::series::lower_full(&models.specialised);
+    println!("  taylor   specialised {}", series.cost());
     for d in [&models.specialised, &models.parametric] {
         for kind in codegen::ModelKind::ALL {
             let m = d.model(kind);

@@ -10,6 +10,7 @@ mod docs;
 mod expr;
 mod program;
 pub mod registry;
+pub mod series;
 pub mod tree;
 mod tree_models;
 
@@ -75,6 +76,7 @@ pub fn emit_files(spec: &Spec, source: &SpecSource, models: &Models) -> Vec<Gene
             model_file(models, kind),
         ));
     }
+    files.push(finish("taylor.rs", series::taylor_file(&models.specialised)));
     files
 }
 
@@ -115,6 +117,7 @@ fn module_file(spec: &Spec, models: &Models) -> TokenStream {
     quote! {
         #![doc = #module_doc]
         #(pub mod #mods;)*
+        pub mod taylor;
 
         /// The structure these equations were generated for
         /// (`model_spec::Spec::structure_fingerprint`).

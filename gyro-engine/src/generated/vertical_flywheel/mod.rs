@@ -10,6 +10,7 @@ pub mod full;
 pub mod linear;
 pub mod mathieu;
 pub mod jacobian;
+pub mod taylor;
 /// The structure these equations were generated for
 /// (`model_spec::Spec::structure_fingerprint`).
 pub const STRUCTURE: &str = "euler=zyx; axis=[0.0, 1.0, 0.0]; bodies=3; spins=[0:[0.0, 0.0, 1.0]]";

@@ -1,0 +1,368 @@
+//! Truncated Taylor series along a solution: the arithmetic the generated series code
+//! (`generated/<spec>/taylor.rs`, emitted by codegen/src/emit/series.rs) calls, and the
+//! driver that turns it into the series of a one-coordinate state `[ε, ε̇]`.
+//!
+//! A series is its normalised coefficients `x_k = x⁽ᵏ⁾(t₀)/k!`, `k = 0 … MAX_ORDER`, so
+//! `x(t₀ + τ) = Σ x_k τ^k`. Each helper computes order k of its result from the orders
+//! 0…k of its operands and 0…k−1 of the result (the standard recurrences, e.g. Jorba &
+//! Zou 2005, §2): the generated program calls them for k = 0, 1, 2, … in turn, and the
+//! driver ([`one_coordinate`]) closes the loop through `ε_{k+1} = ε̇_k/(k+1)`,
+//! `ε̇_{k+1} = ε̈_k/(k+1)`.
+
+use crate::model::PlatformMotion;
+
+/// The highest order a series holds.
+pub const MAX_ORDER: usize = 32;
+
+/// The coefficients `x_0 … x_MAX_ORDER` of one series.
+pub type Coefficients = [f64; MAX_ORDER + 1];
+
+/// How many input slots lead every generated program: ε, ε̇, the platform angles δ θ ψ,
+/// their rates, their accelerations, c_PTO (the order of codegen's `Inputs::all`).
+pub const INPUTS: usize = 12;
+/// The slot of ε.
+pub const EPS: usize = 0;
+/// The slot of ε̇.
+pub const EPS_DOT: usize = 1;
+/// The first of the three angle slots (roll, pitch, yaw).
+pub const ANGLE: usize = 2;
+/// The first of the three rate slots.
+pub const RATE: usize = 5;
+/// The first of the three acceleration slots.
+pub const ACCEL: usize = 8;
+/// The slot of c_PTO.
+pub const C_PTO: usize = 11;
+
+/// A generated model's series program: how many slots it needs and the function that
+/// computes order k of all of them (`generated/<spec>/taylor.rs`'s `SERIES`).
+#[derive(Clone, Copy, Debug)]
+pub struct SeriesModel {
+    /// Slots, the [`INPUTS`] first.
+    pub slots: usize,
+    /// Order k of every temporary, returning ε̈_k; inputs at orders 0…k, the rest at
+    /// 0…k−1 must be in place.
+    pub eps_ddot_order: fn(&mut [Coefficients], usize) -> f64,
+}
+
+/// The series of the platform motion Φ, Φ̇, Φ̈ at one time point, per axis.
+#[derive(Clone, Debug)]
+pub struct MotionSeries {
+    /// Φ_k per axis (roll, pitch, yaw).
+    pub angle: [Coefficients; 3],
+    /// Φ̇_k per axis.
+    pub rate: [Coefficients; 3],
+    /// Φ̈_k per axis.
+    pub accel: [Coefficients; 3],
+}
+
+impl Default for MotionSeries {
+    fn default() -> Self {
+        let z = [[0.0; MAX_ORDER + 1]; 3];
+        MotionSeries {
+            angle: z,
+            rate: z,
+            accel: z,
+        }
+    }
+}
+
+impl MotionSeries {
+    /// The motion at τ = 0 (the series' order 0).
+    pub fn at_start(&self) -> PlatformMotion {
+        PlatformMotion {
+            angle: self.angle.map(|a| a[0]),
+            rate: self.rate.map(|a| a[0]),
+            accel: self.accel.map(|a| a[0]),
+        }
+    }
+
+    /// Fills axis `axis` from the series of its angle to order `order + 2`: the rate's
+    /// and acceleration's coefficients are the angle's differentiated,
+    /// `Φ̇_k = (k+1) Φ_{k+1}`, `Φ̈_k = (k+1)(k+2) Φ_{k+2}`.
+    pub fn set_axis(&mut self, axis: usize, angle: &[f64], order: usize) {
+        for k in 0..=order {
+            let kf = k as f64;
+            self.angle[axis][k] = angle[k];
+            self.rate[axis][k] = (kf + 1.0) * angle[k + 1];
+            self.accel[axis][k] = (kf + 1.0) * (kf + 2.0) * angle[k + 2];
+        }
+    }
+}
+
+/// The working memory of one series evaluation, made once per integration.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// The program's slots.
+    pub slots: Vec<Coefficients>,
+    /// The platform motion's series.
+    pub motion: MotionSeries,
+    /// c_PTO's series.
+    pub c_pto: Coefficients,
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Workspace {
+    /// An empty workspace; [`one_coordinate`] sizes it for its model.
+    pub fn new() -> Self {
+        Workspace {
+            slots: Vec::new(),
+            motion: MotionSeries::default(),
+            c_pto: [0.0; MAX_ORDER + 1],
+        }
+    }
+}
+
+/// The series `out[k] = [ε_k, ε̇_k]`, k = 0…`order`, of the solution of
+/// `ε̈ = model(ε, ε̇, Φ, c_PTO)` through `y = [ε, ε̇]`, with the inputs' series already in
+/// `ws.motion` and `ws.c_pto` (to order `order` at least). `order ≤ MAX_ORDER`.
+pub fn one_coordinate(
+    model: &SeriesModel,
+    y: &[f64; 2],
+    order: usize,
+    ws: &mut Workspace,
+    out: &mut [[f64; 2]],
+) {
+    assert!(order <= MAX_ORDER && out.len() > order);
+    if ws.slots.len() < model.slots {
+        ws.slots.resize(model.slots, [0.0; MAX_ORDER + 1]);
+    }
+    let c = &mut ws.slots[..];
+    for axis in 0..3 {
+        c[ANGLE + axis][..=order].copy_from_slice(&ws.motion.angle[axis][..=order]);
+        c[RATE + axis][..=order].copy_from_slice(&ws.motion.rate[axis][..=order]);
+        c[ACCEL + axis][..=order].copy_from_slice(&ws.motion.accel[axis][..=order]);
+    }
+    c[C_PTO][..=order].copy_from_slice(&ws.c_pto[..=order]);
+    c[EPS][0] = y[0];
+    c[EPS_DOT][0] = y[1];
+    out[0] = *y;
+    for k in 0..order {
+        let f = (model.eps_ddot_order)(c, k);
+        let next = 1.0 / (k as f64 + 1.0);
+        c[EPS][k + 1] = c[EPS_DOT][k] * next;
+        c[EPS_DOT][k + 1] = f * next;
+        out[k + 1] = [c[EPS][k + 1], c[EPS_DOT][k + 1]];
+    }
+}
+
+/// `v` at order 0, 0 above: a constant term of a series.
+#[inline(always)]
+pub fn at_order_0(k: usize, v: f64) -> f64 {
+    if k == 0 { v } else { 0.0 }
+}
+
+/// Order k of `a·b`: `Σ_{j=0..k} a_j b_{k−j}`.
+#[inline(always)]
+pub fn cauchy(a: &Coefficients, b: &Coefficients, k: usize) -> f64 {
+    let mut s = 0.0;
+    for j in 0..=k {
+        s += a[j] * b[k - j];
+    }
+    s
+}
+
+/// Order k of `a²`, by the symmetric half of the Cauchy sum.
+#[inline(always)]
+pub fn square(a: &Coefficients, k: usize) -> f64 {
+    let mut s = 0.0;
+    for j in 0..k.div_ceil(2) {
+        s += a[j] * a[k - j];
+    }
+    s *= 2.0;
+    if k % 2 == 0 {
+        s += a[k / 2] * a[k / 2];
+    }
+    s
+}
+
+/// Order k of `q = n/d` given `q_0…q_{k−1}`: `(n_k − Σ_{j<k} q_j d_{k−j}) / d_0`.
+#[inline(always)]
+pub fn quotient(n: &Coefficients, d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
+    let mut s = n[k];
+    for j in 0..k {
+        s -= q[j] * d[k - j];
+    }
+    s / d[0]
+}
+
+/// Order k of `q = 1/d` given `q_0…q_{k−1}`.
+#[inline(always)]
+pub fn reciprocal(d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
+    if k == 0 {
+        return 1.0 / d[0];
+    }
+    let mut s = 0.0;
+    for j in 0..k {
+        s -= q[j] * d[k - j];
+    }
+    s / d[0]
+}
+
+/// Order k of the pair `(sin a, cos a)` in slots `s` and `c`, from slot `a`:
+/// `s_k = (1/k) Σ_{j=1..k} j a_j c_{k−j}`, `c_k = −(1/k) Σ_{j=1..k} j a_j s_{k−j}`.
+#[inline(always)]
+pub fn sin_cos(slots: &mut [Coefficients], a: usize, s: usize, c: usize, k: usize) {
+    if k == 0 {
+        let (sn, cs) = slots[a][0].sin_cos();
+        slots[s][0] = sn;
+        slots[c][0] = cs;
+        return;
+    }
+    let (sn, cs) = sin_cos_order(&slots[a], &slots[s], &slots[c], k);
+    slots[s][k] = sn;
+    slots[c][k] = cs;
+}
+
+/// Order k ≥ 1 of `(sin a, cos a)` from the orders below.
+#[inline(always)]
+pub fn sin_cos_order(a: &[f64], s: &[f64], c: &[f64], k: usize) -> (f64, f64) {
+    let (mut ss, mut cc) = (0.0, 0.0);
+    for j in 1..=k {
+        let ja = j as f64 * a[j];
+        ss += ja * c[k - j];
+        cc += ja * s[k - j];
+    }
+    let inv = 1.0 / k as f64;
+    (ss * inv, -cc * inv)
+}
+
+/// The series of `cos φ` (and `sin φ`) to order `order` from the series of φ: both
+/// arrays get orders 0…`order`.
+pub fn cos_sin_of(phase: &[f64], order: usize, cos: &mut [f64], sin: &mut [f64]) {
+    let (s0, c0) = phase[0].sin_cos();
+    sin[0] = s0;
+    cos[0] = c0;
+    for k in 1..=order {
+        let (s, c) = sin_cos_order(phase, sin, cos, k);
+        sin[k] = s;
+        cos[k] = c;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(f: impl Fn(usize) -> f64) -> Coefficients {
+        std::array::from_fn(f)
+    }
+
+    /// The recurrences against series known in closed form, to order 20.
+    #[test]
+    fn recurrences_match_closed_forms() {
+        let fact = |k: usize| (1..=k).map(|i| i as f64).product::<f64>();
+        // a = 1 + τ (so 1/a = Σ (−τ)^k, a² = 1 + 2τ + τ²), x = 0.3 + 2τ.
+        let a = series(|k| if k <= 1 { 1.0 } else { 0.0 });
+        let x = series(|k| match k {
+            0 => 0.3,
+            1 => 2.0,
+            _ => 0.0,
+        });
+        let mut q = [0.0; MAX_ORDER + 1];
+        let one = series(|k| at_order_0(k, 1.0));
+        let mut r = [0.0; MAX_ORDER + 1];
+        for k in 0..=20 {
+            q[k] = quotient(&one, &a, &q, k);
+            r[k] = reciprocal(&a, &r, k);
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            assert!((q[k] - sign).abs() < 1e-14, "1/(1+τ) order {k}: {}", q[k]);
+            assert_eq!(q[k], r[k]);
+            let sq = [1.0, 2.0, 1.0].get(k).copied().unwrap_or(0.0);
+            assert_eq!(square(&a, k), sq);
+            assert_eq!(cauchy(&a, &a, k), sq);
+        }
+        // sin(0.3 + 2τ): coefficients 2^k sin(0.3 + kπ/2)/k!.
+        let mut slots = vec![x, [0.0; MAX_ORDER + 1], [0.0; MAX_ORDER + 1]];
+        for k in 0..=20 {
+            sin_cos(&mut slots, 0, 1, 2, k);
+            let phase = 0.3 + k as f64 * std::f64::consts::FRAC_PI_2;
+            let scale = 2f64.powi(k as i32) / fact(k);
+            assert!((slots[1][k] - scale * phase.sin()).abs() < 1e-13 * scale.max(1e-3));
+            assert!((slots[2][k] - scale * phase.cos()).abs() < 1e-13 * scale.max(1e-3));
+        }
+    }
+    /// Random inputs as quadratics in τ: slot i is `p[i][0] + p[i][1] τ + p[i][2] τ²`.
+    fn random_inputs(rng: &mut crate::integrate::test_problems::Lcg) -> [[f64; 3]; INPUTS] {
+        std::array::from_fn(|i| {
+            let scale = if i == C_PTO { 4000.0 } else { 1.0 };
+            std::array::from_fn(|_| scale * (2.0 * rng.next() - 1.0))
+        })
+    }
+
+    fn inputs_at(p: &[[f64; 3]; INPUTS], tau: f64) -> [f64; INPUTS] {
+        p.map(|c| c[0] + tau * (c[1] + tau * c[2]))
+    }
+
+    type Direct = fn(f64, f64, &PlatformMotion, f64) -> f64;
+
+    fn direct(f: Direct, x: &[f64; INPUTS]) -> f64 {
+        let m = PlatformMotion {
+            angle: [x[ANGLE], x[ANGLE + 1], x[ANGLE + 2]],
+            rate: [x[RATE], x[RATE + 1], x[RATE + 2]],
+            accel: [x[ACCEL], x[ACCEL + 1], x[ACCEL + 2]],
+        };
+        f(x[EPS], x[EPS_DOT], &m, x[C_PTO])
+    }
+
+    /// The generated series of ε̈ along given input series, to `order`.
+    fn generated_series(model: &SeriesModel, p: &[[f64; 3]; INPUTS], order: usize) -> Vec<f64> {
+        let mut c = vec![[0.0; MAX_ORDER + 1]; model.slots];
+        for (i, q) in p.iter().enumerate() {
+            c[i][..3].copy_from_slice(q);
+        }
+        (0..=order).map(|k| (model.eps_ddot_order)(&mut c, k)).collect()
+    }
+
+    /// The generated series code of every one-coordinate structure against the
+    /// generated ε̈ itself, at random points with the inputs moving as random quadratics:
+    /// orders 1–3 equal central differences of ε̈(τ) (errors O(h²)), and the series to
+    /// order 16 sums to ε̈(τ) at τ = 0.1 and 0.2 to 1e-12 of the largest coefficient,
+    /// which no wrong coefficient of order ≤ 16 would (a relative error δ of order k
+    /// shows as δ·0.2^k ≥ 6.6e-12·δ).
+    #[test]
+    fn generated_series_equal_differentiation() {
+        use crate::generated::{horizontal_flywheel as hf, vertical_flywheel as vf};
+        let models: [(&str, SeriesModel, Direct); 2] = [
+            ("horizontal_flywheel", hf::taylor::SERIES, hf::full::eps_ddot),
+            ("vertical_flywheel", vf::taylor::SERIES, vf::full::eps_ddot),
+        ];
+        let mut rng = crate::integrate::test_problems::Lcg(7);
+        for (name, model, f) in models {
+            for point in 0..20 {
+                let p = random_inputs(&mut rng);
+                let s = generated_series(&model, &p, 16);
+                let at = |tau: f64| direct(f, &inputs_at(&p, tau));
+                let scale = s.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                assert_eq!(s[0], at(0.0), "{name} point {point}: order 0");
+                // Central differences of f(τ): f′, f″/2, f‴/6.
+                let h = 1e-3;
+                let d1 = (at(h) - at(-h)) / (2.0 * h);
+                let d2 = (at(h) - 2.0 * at(0.0) + at(-h)) / (h * h) / 2.0;
+                let h3 = 1e-2;
+                let d3 = (at(2.0 * h3) - 2.0 * at(h3) + 2.0 * at(-h3) - at(-2.0 * h3))
+                    / (2.0 * h3.powi(3))
+                    / 6.0;
+                for (k, fd, tol) in [(1, d1, 1e-5), (2, d2, 1e-4), (3, d3, 1e-3)] {
+                    assert!(
+                        (s[k] - fd).abs() <= tol * scale,
+                        "{name} point {point} order {k}: series {} vs differences {fd}",
+                        s[k]
+                    );
+                }
+                for tau in [0.1f64, 0.2] {
+                    let sum = s.iter().rev().fold(0.0, |acc, c| acc * tau + c);
+                    let exact = at(tau);
+                    assert!(
+                        (sum - exact).abs() <= 1e-12 * scale,
+                        "{name} point {point} τ={tau}: series sums to {sum}, ε̈ is {exact}"
+                    );
+                }
+            }
+        }
+    }
+}
