@@ -281,6 +281,16 @@ impl EquationOfMotion for Equations {
             Equations::Registered(r) => r.model.eps_ddot(eps, eps_dot, m, c_pto),
         }
     }
+
+    /// The full model with the baked numbers has its generated series; the rest none
+    /// yet (the parametric flavour's series is not generated).
+    fn series(&self) -> Option<crate::series::SeriesModel> {
+        match self {
+            Equations::FullSpecialised => Some(generated::taylor::SERIES),
+            Equations::Registered(r) => r.model.series(),
+            _ => None,
+        }
+    }
 }
 
 /// The Jacobian of the full model, `[[0, 1], [∂ε̈/∂ε, ∂ε̈/∂ε̇]]`, in a spec's flavour.

@@ -20,6 +20,12 @@ pub trait EquationOfMotion {
     /// The precession acceleration ε̈ (rad/s²) for state (ε, ε̇), platform motion and the
     /// PTO damping `c_pto` (N m s/rad). Friction c_f comes from the model's own parameters.
     fn eps_ddot(&self, eps: f64, eps_dot: f64, motion: &PlatformMotion, c_pto: f64) -> f64;
+
+    /// The model's generated series program for the Taylor integrator
+    /// (generated/<spec>/taylor.rs), if it has one (the default: none).
+    fn series(&self) -> Option<crate::series::SeriesModel> {
+        None
+    }
 }
 
 /// A one-coordinate equation of motion given as a function `(ε, ε̇, motion, c_PTO) → ε̈`
@@ -35,6 +41,25 @@ impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for FnModel<
     #[inline]
     fn eps_ddot(&self, eps: f64, eps_dot: f64, motion: &PlatformMotion, c_pto: f64) -> f64 {
         (self.0)(eps, eps_dot, motion, c_pto)
+    }
+}
+
+/// A [`FnModel`] with its generated series program: how the registry hands out the
+/// specialised full model of a one-coordinate structure, for the Taylor integrator.
+pub struct SeriesFnModel<F>(pub F, pub &'static str, pub crate::series::SeriesModel);
+
+impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for SeriesFnModel<F> {
+    fn name(&self) -> &'static str {
+        self.1
+    }
+
+    #[inline]
+    fn eps_ddot(&self, eps: f64, eps_dot: f64, motion: &PlatformMotion, c_pto: f64) -> f64 {
+        (self.0)(eps, eps_dot, motion, c_pto)
+    }
+
+    fn series(&self) -> Option<crate::series::SeriesModel> {
+        Some(self.2)
     }
 }
 

@@ -9,7 +9,11 @@
 //! driver ([`one_coordinate`]) closes the loop through `ε_{k+1} = ε̇_k/(k+1)`,
 //! `ε̇_{k+1} = ε̈_k/(k+1)`.
 
+use crate::excitation::Excitation;
+use crate::integrate::NoSeries;
+use crate::model::EquationOfMotion;
 use crate::model::PlatformMotion;
+use crate::pto::{Pto, PtoLaw};
 
 /// The highest order a series holds.
 pub const MAX_ORDER: usize = 32;
@@ -150,6 +154,58 @@ pub fn one_coordinate(
     }
 }
 
+/// c_PTO's series at `t` to `order` into `out`, and the time up to which it holds (a
+/// ramp's ends): a constant, or a linear ramp.
+pub fn c_pto_series(law: &PtoLaw, t: f64, order: usize, out: &mut Coefficients) -> f64 {
+    out[..=order].fill(0.0);
+    out[0] = law.c_pto(t);
+    match *law {
+        PtoLaw::Constant(_) => f64::INFINITY,
+        PtoLaw::Ramp { c0, c1, duration } => {
+            if t < 0.0 {
+                0.0
+            } else if t < duration {
+                if order >= 1 {
+                    out[1] = (c1 - c0) / duration;
+                }
+                duration
+            } else {
+                f64::INFINITY
+            }
+        }
+    }
+}
+
+/// The series of a one-coordinate run's state (`simulate::Rhs`): the model's program
+/// with the excitation's and the PTO's series; [`NoSeries`] names the part without.
+#[allow(clippy::too_many_arguments)]
+pub fn rhs_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
+    model: &M,
+    excitation: &E,
+    pto: &Pto,
+    t: f64,
+    y: &[f64; 2],
+    order: usize,
+    ws: &mut Workspace,
+    out: &mut [[f64; 2]],
+) -> Result<f64, NoSeries> {
+    let program = model.series().ok_or(NoSeries(
+        "the model has no Taylor series (only the generated full model of a one-coordinate \
+         structure with the spec's own numbers has)",
+    ))?;
+    if !pto.is_damper() {
+        return Err(NoSeries(
+            "the PTO law has no Taylor series (only the linear damper has)",
+        ));
+    }
+    let h_motion = excitation
+        .series(t, order, &mut ws.motion)
+        .ok_or(NoSeries("the excitation has no Taylor series"))?;
+    let h_pto = c_pto_series(&pto.damping, t, order, &mut ws.c_pto);
+    one_coordinate(&program, y, order, ws, out);
+    Ok(h_motion.min(h_pto))
+}
+
 /// `v` at order 0, 0 above: a constant term of a series.
 #[inline(always)]
 pub fn at_order_0(k: usize, v: f64) -> f64 {
@@ -174,7 +230,7 @@ pub fn square(a: &Coefficients, k: usize) -> f64 {
         s += a[j] * a[k - j];
     }
     s *= 2.0;
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         s += a[k / 2] * a[k / 2];
     }
     s
@@ -315,7 +371,9 @@ mod tests {
         for (i, q) in p.iter().enumerate() {
             c[i][..3].copy_from_slice(q);
         }
-        (0..=order).map(|k| (model.eps_ddot_order)(&mut c, k)).collect()
+        (0..=order)
+            .map(|k| (model.eps_ddot_order)(&mut c, k))
+            .collect()
     }
 
     /// The generated series code of every one-coordinate structure against the
@@ -328,7 +386,11 @@ mod tests {
     fn generated_series_equal_differentiation() {
         use crate::generated::{horizontal_flywheel as hf, vertical_flywheel as vf};
         let models: [(&str, SeriesModel, Direct); 2] = [
-            ("horizontal_flywheel", hf::taylor::SERIES, hf::full::eps_ddot),
+            (
+                "horizontal_flywheel",
+                hf::taylor::SERIES,
+                hf::full::eps_ddot,
+            ),
             ("vertical_flywheel", vf::taylor::SERIES, vf::full::eps_ddot),
         ];
         let mut rng = crate::integrate::test_problems::Lcg(7);

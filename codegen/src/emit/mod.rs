@@ -76,7 +76,10 @@ pub fn emit_files(spec: &Spec, source: &SpecSource, models: &Models) -> Vec<Gene
             model_file(models, kind),
         ));
     }
-    files.push(finish("taylor.rs", series::taylor_file(&models.specialised)));
+    files.push(finish(
+        "taylor.rs",
+        series::taylor_file(&models.specialised),
+    ));
     files
 }
 
@@ -160,7 +163,19 @@ fn boxed_models() -> TokenStream {
         }
     };
     let arms = [
-        arm("full", quote! { full }),
+        quote! {
+            (K::Full, true) => (
+                Box::new(SeriesFnModel(full::eps_ddot, "full", taylor::SERIES)),
+                "specialised",
+            ),
+            (K::Full, false) => {
+                let k = full::Constants::new(&p);
+                let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
+                    full::eps_ddot_parametric(&k, e, d, m, c)
+                };
+                (Box::new(FnModel(f, "full")), "parametric")
+            }
+        },
         arm("linear", quote! { linear }),
         arm("mathieu", quote! { mathieu }),
     ];
@@ -175,7 +190,7 @@ fn boxed_models() -> TokenStream {
             kind: crate::equations::ModelKind,
         ) -> Option<(Box<dyn crate::model::EquationOfMotion + Send + Sync>, &'static str)> {
             use crate::equations::ModelKind as K;
-            use crate::model::{FnModel, PlatformMotion};
+            use crate::model::{FnModel, PlatformMotion, SeriesFnModel};
             let p = Params::from_spec(spec);
             Some(match (kind, p == Params::BAKED) {
                 #(#arms)*

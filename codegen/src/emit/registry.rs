@@ -103,7 +103,7 @@ pub fn registry_file(entries: &[Entry], default: &str) -> GeneratedFile {
         //! spec's module is re-exported at the top.
         #(pub mod #mods;)*
 
-        pub use #def::{Params, STRUCTURE, full, jacobian, linear, mathieu};
+        pub use #def::{Params, STRUCTURE, full, jacobian, linear, mathieu, taylor};
 
         /// One generated structure.
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -263,7 +263,11 @@ impl Lowering<'_> {
             (None, Some(d)) => self.recip(d),
             (Some(n), Some(d)) => {
                 let out = self.fresh();
-                self.ops.push(Op::Div { out, num: n, den: d });
+                self.ops.push(Op::Div {
+                    out,
+                    num: n,
+                    den: d,
+                });
                 out
             }
         };
@@ -298,7 +302,7 @@ impl Lowering<'_> {
         if let Some(&s) = self.powers.get(&(a, n)) {
             return s;
         }
-        let out = if n % 2 == 0 {
+        let out = if n.is_multiple_of(2) {
             let half = self.power(a, n / 2);
             let out = self.fresh();
             self.ops.push(Op::Square { out, a: half });
@@ -306,7 +310,11 @@ impl Lowering<'_> {
         } else {
             let below = self.power(a, n - 1);
             let out = self.fresh();
-            self.ops.push(Op::Mul { out, a: below, b: a });
+            self.ops.push(Op::Mul {
+                out,
+                a: below,
+                b: a,
+            });
             out
         };
         self.powers.insert((a, n), out);
@@ -433,9 +441,18 @@ pub fn taylor_file(d: &Derivation) -> TokenStream {
         (needs_constant, quote! { at_order_0 }),
         (uses(|op| matches!(op, Op::Mul { .. })), quote! { cauchy }),
         (uses(|op| matches!(op, Op::Div { .. })), quote! { quotient }),
-        (uses(|op| matches!(op, Op::Recip { .. })), quote! { reciprocal }),
-        (uses(|op| matches!(op, Op::SinCos { .. })), quote! { sin_cos }),
-        (uses(|op| matches!(op, Op::Square { .. })), quote! { square }),
+        (
+            uses(|op| matches!(op, Op::Recip { .. })),
+            quote! { reciprocal },
+        ),
+        (
+            uses(|op| matches!(op, Op::SinCos { .. })),
+            quote! { sin_cos },
+        ),
+        (
+            uses(|op| matches!(op, Op::Square { .. })),
+            quote! { square },
+        ),
     ] {
         if used {
             helpers.push(name);

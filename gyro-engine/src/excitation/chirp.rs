@@ -336,6 +336,10 @@ impl Excitation for Chirp {
             |n| self.pitch_maximum(n),
         )
     }
+
+    fn series(&self, t: f64, order: usize, out: &mut crate::series::MotionSeries) -> Option<f64> {
+        Some(self.motion_series(t, order, out))
+    }
 }
 
 #[cfg(test)]

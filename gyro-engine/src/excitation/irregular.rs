@@ -255,6 +255,10 @@ impl Excitation for Irregular {
         let step = TAU / w_max / 16.0;
         scan_pitch_maxima(self, t0, t1, |_| step)
     }
+
+    fn series(&self, t: f64, order: usize, out: &mut crate::series::MotionSeries) -> Option<f64> {
+        Some(self.motion_series(t, order, out))
+    }
 }
 
 #[cfg(test)]

@@ -18,12 +18,14 @@
 mod chirp;
 mod harmonic;
 mod irregular;
+mod series;
 
 pub use chirp::{Chirp, Direction, Sweep};
 pub use harmonic::Harmonic;
 pub use irregular::{Irregular, Jonswap, SplitMix64};
 
 use crate::model::PlatformMotion;
+use crate::series::MotionSeries;
 
 /// Index of roll δ in [`PlatformMotion`] arrays.
 pub const ROLL: usize = 0;
@@ -52,6 +54,16 @@ pub trait Excitation: Send + Sync {
     fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
         scan_pitch_maxima(self, t0, t1, |t| self.forcing_period(t) / 64.0)
     }
+
+    /// The Taylor series of Φ, Φ̇ and Φ̈ at `t` to `order` (≤
+    /// [`MAX_ORDER`](crate::series::MAX_ORDER)), written to `out`, and the time up to which
+    /// they hold (the next point where the motion is not analytic: a chirp's end, or ∞);
+    /// `None` for an excitation that has none (the default), which the Taylor integrator
+    /// then refuses. [`Harmonic`], [`Chirp`] and [`Irregular`] have them
+    /// (excitation/series.rs).
+    fn series(&self, _t: f64, _order: usize, _out: &mut MotionSeries) -> Option<f64> {
+        None
+    }
 }
 
 impl<E: Excitation + ?Sized> Excitation for &E {
@@ -63,6 +75,9 @@ impl<E: Excitation + ?Sized> Excitation for &E {
     }
     fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
         (**self).pitch_maxima(t0, t1)
+    }
+    fn series(&self, t: f64, order: usize, out: &mut MotionSeries) -> Option<f64> {
+        (**self).series(t, order, out)
     }
 }
 

@@ -9,7 +9,9 @@ pub mod hull_pitch;
 pub mod iswec_like;
 pub mod twin_gyro;
 pub mod vertical_flywheel;
-pub use horizontal_flywheel::{Params, STRUCTURE, full, jacobian, linear, mathieu};
+pub use horizontal_flywheel::{
+    Params, STRUCTURE, full, jacobian, linear, mathieu, taylor,
+};
 /// One generated structure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Structure {

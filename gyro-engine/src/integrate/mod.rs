@@ -7,7 +7,9 @@
 //! * the problem is a [`System`] (closures `FnMut(f64, &[f64; N]) -> [f64; N]` included);
 //! * the method is a [`Solver`]: [`Dop853`] (Hairer's adaptive Dormand–Prince 8(5,3) with
 //!   order-7 dense output, the integrator for production runs) and [`Rk4`] (classical
-//!   fixed-step RK4 with cubic Hermite dense output, the simple cross-check);
+//!   fixed-step RK4 with cubic Hermite dense output, the simple cross-check) and
+//!   [`Taylor`] (adaptive Taylor series of the order the tolerance asks, for systems
+//!   that supply their series, [`System::series`]; dense output is the step's polynomial);
 //! * the output goes to an [`Observer`], which after every accepted [`Step`] can
 //!   interpolate inside it ([`Step::dense`]) or stop the run. Observers compose as tuples
 //!   `(&mut a, &mut b)`; [`GridSampler`] turns the dense output into samples on a fixed
@@ -63,6 +65,9 @@ pub mod interrupt;
 mod observer;
 mod rk4;
 mod step;
+mod taylor;
+#[cfg(test)]
+mod taylor_runs;
 
 pub use dop853::{Dop853, Options};
 pub use error::IntegrateError;
@@ -71,6 +76,7 @@ pub use observer::{NoObserver, Observer, Projected};
 pub use rk4::Rk4;
 pub use std::ops::ControlFlow;
 pub use step::Step;
+pub use taylor::Taylor;
 
 /// A state of `N` numbers (`[ε, ε̇]` for one coordinate, rad and rad/s), or its time
 /// derivative.
@@ -83,7 +89,31 @@ pub type State<const N: usize = 2> = [f64; N];
 pub trait System<const N: usize = 2> {
     /// The time derivative of the state `y` at time `t` (s).
     fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N];
+
+    /// The normalised Taylor coefficients `out[k] = y⁽ᵏ⁾(t)/k!`, k = 0…`order`
+    /// (`out.len() > order`, `order ≤ series::MAX_ORDER`), of the solution through
+    /// `(t, y)`, using `ws` as working memory; `Ok` with the time up to which they hold
+    /// (the inputs' next non-analytic point, or ∞).
+    ///
+    /// The default has none, and says so: only [`Taylor`] asks, and refuses such a
+    /// system with [`IntegrateError::InvalidArgument`]. An optional method rather than a
+    /// trait of its own, so that every solver keeps taking every `System` (closures
+    /// included) and [`crate::simulate::Integrator`] chooses the method at run time.
+    fn series(
+        &mut self,
+        _t: f64,
+        _y: &[f64; N],
+        _order: usize,
+        _ws: &mut crate::series::Workspace,
+        _out: &mut [[f64; N]],
+    ) -> Result<f64, NoSeries> {
+        Err(NoSeries("this system provides no Taylor series"))
+    }
 }
+
+/// Why a [`System`] has no Taylor series: which of its parts has none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoSeries(pub &'static str);
 
 impl<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]> System<N> for F {
     #[inline(always)]

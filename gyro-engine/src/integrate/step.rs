@@ -9,7 +9,8 @@ use std::fmt;
 /// Besides the end points it offers [`dense`](Step::dense), a continuous approximation of
 /// the solution anywhere in the step: for [`Dop853`](super::Dop853) the order-7
 /// interpolant of Hairer's `contd8`, for [`Rk4`](super::Rk4) the cubic Hermite
-/// interpolant through the end values and derivatives.
+/// interpolant through the end values and derivatives, for [`Taylor`](super::Taylor) the
+/// step's own Taylor polynomial.
 ///
 /// The DOP853 interpolant needs three extra right-hand-side evaluations per step. They
 /// are made on the first call to `dense`/`dense_derivative` in a step, and not at all
@@ -51,6 +52,11 @@ pub(crate) enum Interp<'a, const N: usize> {
         /// The coefficients, once made.
         high: Cell<Option<[[f64; N]; 4]>>,
     },
+    /// The step's own Taylor polynomial `Σ c_k (t − t_old)^k` (the Taylor method's).
+    Taylor {
+        /// `c_0 … c_p`, normalised coefficients at `t_old`.
+        coeffs: &'a [[f64; N]],
+    },
 }
 
 impl<const N: usize> Step<'_, N> {
@@ -74,6 +80,9 @@ impl<const N: usize> Step<'_, N> {
 
     /// Interpolated state and its time derivative at `t`, from one evaluation.
     pub fn dense_both(&self, t: f64) -> ([f64; N], [f64; N]) {
+        if let Interp::Taylor { coeffs } = &self.interp {
+            return taylor_polynomial(coeffs, t - self.t_old);
+        }
         let s = (t - self.t_old) / self.h;
         let mut c = [[0.0; N]; 8];
         c[..4].copy_from_slice(&self.hermite_coefficients());
@@ -83,6 +92,7 @@ impl<const N: usize> Step<'_, N> {
                 c[4..].copy_from_slice(&self.high_coefficients());
                 8
             }
+            Interp::Taylor { .. } => unreachable!("evaluated above"),
         };
         let (y, dy_ds) = eval_nested(&c[..n], s);
         (y, dy_ds.map(|d| d / self.h))
@@ -108,8 +118,17 @@ impl<const N: usize> Step<'_, N> {
     ) -> R {
         let pick = |v: &[f64; N]| idx.map(|i| v[i]);
         let mut make = || self.high_coefficients().map(|c| pick(&c));
+        let mut taylor = [[0.0; M]; crate::series::MAX_ORDER + 1];
         let interp = match &self.interp {
             Interp::Hermite => Interp::Hermite,
+            Interp::Taylor { coeffs } => {
+                for (p, c) in taylor.iter_mut().zip(coeffs.iter()) {
+                    *p = pick(c);
+                }
+                Interp::Taylor {
+                    coeffs: &taylor[..coeffs.len()],
+                }
+            }
             Interp::Hairer { .. } => Interp::Hairer {
                 make: RefCell::new(&mut make),
                 // Counted by this step, whose coefficients `make` fills.
@@ -134,7 +153,7 @@ impl<const N: usize> Step<'_, N> {
     /// Hairer's `rcont5..rcont8`, made on first use (DOP853 only).
     fn high_coefficients(&self) -> [[f64; N]; 4] {
         match &self.interp {
-            Interp::Hermite => [[0.0; N]; 4],
+            Interp::Hermite | Interp::Taylor { .. } => [[0.0; N]; 4],
             Interp::Hairer { make, high, .. } => match high.get() {
                 Some(h) => h,
                 None => {
@@ -165,6 +184,21 @@ impl<const N: usize> fmt::Debug for Step<'_, N> {
             .field("last", &self.last)
             .finish_non_exhaustive()
     }
+}
+
+/// The polynomial `Σ c_k τ^k` and its derivative in τ, by Horner's rule.
+#[inline]
+pub(crate) fn taylor_polynomial<const N: usize>(c: &[[f64; N]], tau: f64) -> ([f64; N], [f64; N]) {
+    let n = c.len();
+    let mut p = c[n - 1];
+    let mut dp = [0.0; N];
+    for k in (0..n - 1).rev() {
+        for j in 0..N {
+            dp[j] = p[j] + tau * dp[j];
+            p[j] = c[k][j] + tau * p[j];
+        }
+    }
+    (p, dp)
 }
 
 /// Evaluates `c0 + s(c1 + s1(c2 + s(c3 + s1(c4 + …))))` with `s1 = 1 - s`, the form of

@@ -245,6 +245,9 @@ impl<E: Excitation + ?Sized> Excitation for ByRef<'_, E> {
     fn pitch_maxima(&self, t0: f64, t1: f64) -> Vec<f64> {
         self.0.pitch_maxima(t0, t1)
     }
+    fn series(&self, t: f64, order: usize, out: &mut crate::series::MotionSeries) -> Option<f64> {
+        self.0.series(t, order, out)
+    }
 }
 
 impl OneCoordinate for StudyModel {

@@ -50,7 +50,7 @@ use crate::analysis::power::energy;
 
 use crate::excitation::Excitation;
 use crate::integrate::{
-    Dop853, IntegrateError, Observer, Options, Outcome, Rk4, Solver, State, Step, System,
+    Dop853, IntegrateError, Observer, Options, Outcome, Rk4, Solver, State, Step, System, Taylor,
 };
 use crate::model::{EquationOfMotion, PlatformMotion};
 use crate::pto::{self, Control, Pto};
@@ -74,6 +74,10 @@ pub enum Integrator {
         /// Step size, s.
         step: f64,
     },
+    /// The adaptive Taylor method ([`Taylor`]): only for systems with series (the
+    /// specialised full model of a one-coordinate structure, harmonic/chirp/irregular
+    /// motion, the damper with a constant or ramped c_PTO); others are refused.
+    Taylor(Taylor),
 }
 
 impl Default for Integrator {
@@ -94,6 +98,7 @@ impl Solver for Integrator {
         match self {
             Integrator::Dop853(_) => "dop853",
             Integrator::Rk4 { .. } => "rk4",
+            Integrator::Taylor(_) => "taylor",
         }
     }
 
@@ -108,6 +113,7 @@ impl Solver for Integrator {
         match *self {
             Integrator::Dop853(opts) => Dop853::new(opts).integrate(sys, t0, y0, t_end, observer),
             Integrator::Rk4 { step } => Rk4::new(step).integrate(sys, t0, y0, t_end, observer),
+            Integrator::Taylor(mut t) => t.integrate(sys, t0, y0, t_end, observer),
         }
     }
 }
@@ -184,6 +190,18 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> System for Rhs<'_, M,
     #[inline(always)]
     fn rhs(&mut self, t: f64, y: &State) -> State {
         [y[1], self.eps_ddot(t, y)]
+    }
+
+    /// The model's generated series with the excitation's and c_PTO's (the damper only).
+    fn series(
+        &mut self,
+        t: f64,
+        y: &State,
+        order: usize,
+        ws: &mut crate::series::Workspace,
+        out: &mut [State],
+    ) -> Result<f64, crate::integrate::NoSeries> {
+        crate::series::rhs_series(self.model, self.excitation, &self.pto, t, y, order, ws, out)
     }
 }
 

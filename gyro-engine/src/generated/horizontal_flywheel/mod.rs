@@ -147,11 +147,16 @@ pub fn boxed(
     kind: crate::equations::ModelKind,
 ) -> Option<(Box<dyn crate::model::EquationOfMotion + Send + Sync>, &'static str)> {
     use crate::equations::ModelKind as K;
-    use crate::model::{FnModel, PlatformMotion};
+    use crate::model::{FnModel, PlatformMotion, SeriesFnModel};
     let p = Params::from_spec(spec);
     Some(
         match (kind, p == Params::BAKED) {
-            (K::Full, true) => (Box::new(FnModel(full::eps_ddot, "full")), "specialised"),
+            (K::Full, true) => {
+                (
+                    Box::new(SeriesFnModel(full::eps_ddot, "full", taylor::SERIES)),
+                    "specialised",
+                )
+            }
             (K::Full, false) => {
                 let k = full::Constants::new(&p);
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
