@@ -510,7 +510,8 @@ def simulate(
     (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
     with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``:
     docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
-    ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``),
+    ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``, or
+    ``"taylor"``: one-coordinate runs of the full model only, docs/cli.md §3),
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
     of several coordinates (§3.5): ``coordinate`` (default the first joint), ``q0``
     (``{"NAME": angle, "NAME_dot": rate}``) and ``wave_moment`` (``{"pitch": N m}``).

@@ -18,7 +18,7 @@ use model_spec::{Joint, Rotation, Spec};
 use super::CliError;
 use gyro_engine::equations::{Equations, ModelKind};
 use gyro_engine::excitation::{Chirp, Direction, Harmonic, Sweep};
-use gyro_engine::integrate::Options;
+use gyro_engine::integrate::{Options, Taylor};
 use gyro_engine::model::EquationOfMotion;
 use gyro_engine::output::ExcitationSummary;
 use gyro_engine::provenance::{Provenance, SpecSource};
@@ -622,6 +622,9 @@ pub enum IntegratorArg {
     Dop853,
     /// Classical fixed-step Runge–Kutta 4 (needs --step).
     Rk4,
+    /// Adaptive Taylor series of the order the tolerance asks (--rtol/--atol); for
+    /// one-coordinate runs of the generated full model with the spec's own numbers.
+    Taylor,
 }
 
 /// The integrator and its settings.
@@ -698,6 +701,21 @@ impl IntegratorArgs {
                 })?;
                 let step = positive("--step", n, "a positive step size in seconds")?;
                 Ok(Integrator::Rk4 { step })
+            }
+            IntegratorArg::Taylor => {
+                if self.step.is_some() {
+                    return Err(CliError::Usage(
+                        "--step: expected only with --integrator rk4 (the Taylor method chooses its own steps)"
+                            .to_owned(),
+                    ));
+                }
+                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
+                if self.max_steps == 0 {
+                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
+                }
+                let mut t = Taylor::new(rtol, atol);
+                t.max_steps = self.max_steps;
+                Ok(Integrator::Taylor(t))
             }
         }
     }

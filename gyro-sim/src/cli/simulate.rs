@@ -154,6 +154,7 @@ pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> 
     let checked = check_flags(args)?;
     let read = args.spec.read()?;
     refuse_law_on_trees(args, &read)?;
+    refuse_taylor_on_trees(&checked.integrator, &read)?;
     if super::simulate_hull::is_hull(&read.spec) {
         return super::simulate_hull::run(args, checked, read, keep);
     }
@@ -176,6 +177,54 @@ pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> 
         csv_renamed: report.csv_renamed,
         stdout_closed: report.stdout_closed,
     })
+}
+
+/// The Taylor method's series are generated for the one-coordinate full model only, so
+/// far: a tree or a hull is refused before anything is run or written.
+fn refuse_taylor_on_trees(integrator: &Integrator, read: &ReadSpec) -> Result<(), CliError> {
+    if !matches!(integrator, Integrator::Taylor(_)) || read.spec.is_single_gimbal() {
+        return Ok(());
+    }
+    let what = if super::simulate_hull::is_hull(&read.spec) {
+        "a spec with a hull"
+    } else {
+        "a spec of several coordinates"
+    };
+    Err(CliError::Usage(format!(
+        "--integrator taylor: expected a single-gimbal spec on a prescribed platform (the \
+         series are generated for the one-coordinate full model only, so far; use dop853), \
+         found {}, {what}",
+        read.origin
+    )))
+}
+
+/// The Taylor method needs the model's series (the full model with the spec's own numbers)
+/// and the damper (whose c_PTO series is known).
+fn refuse_taylor_without_series(
+    integrator: &Integrator,
+    equations: &Equations,
+    pto: &Pto,
+) -> Result<(), CliError> {
+    if !matches!(integrator, Integrator::Taylor(_)) {
+        return Ok(());
+    }
+    if equations.series().is_none() {
+        return Err(CliError::Usage(format!(
+            "--integrator taylor: expected --model full with the spec's own numbers (the \
+             specialised flavour, whose series are generated; use dop853 otherwise), found \
+             model {} ({})",
+            equations.name(),
+            equations.flavour_name()
+        )));
+    }
+    if !pto.is_damper() {
+        return Err(CliError::Usage(format!(
+            "--integrator taylor: expected the damper PTO law (the other laws have no series \
+             yet; use dop853), found law {}",
+            pto.control.name()
+        )));
+    }
+    Ok(())
 }
 
 /// The torque laws run on one coordinate; a tree's or a hull's joints take the damper.
@@ -270,6 +319,9 @@ pub(super) fn check_work(
             *step,
             gyro_engine::integrate::Options::default().max_steps,
         ),
+        Integrator::Taylor(t) => {
+            budget::run_span("--duration", duration, shortest, t.max_steps).map(|_| ())
+        }
     }
 }
 
@@ -377,6 +429,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: ReadSpec) -> Result<Plan, CliEr
         pto.law(&loaded.gimbal, duration),
         control.or(Control::from_spec(loaded.gimbal.control.as_ref())),
     );
+    refuse_taylor_without_series(&integrator, &loaded.equations, &pto)?;
     let run = RunConfig {
         t0: 0.0,
         t_end: duration,
@@ -484,6 +537,12 @@ pub(super) fn integrator_text(i: &Integrator) -> String {
     match i {
         Integrator::Dop853(o) => format!("DOP853, rtol {:e}, atol {:e}", o.rtol, o.atol),
         Integrator::Rk4 { step } => format!("RK4, step {step} s"),
+        Integrator::Taylor(t) => format!(
+            "Taylor, order {}, rtol {:e}, atol {:e}",
+            t.order(),
+            t.rtol,
+            t.atol
+        ),
     }
 }
 
