@@ -46,7 +46,16 @@ pub struct SeriesModel {
     /// Order k of every temporary, returning ε̈_k; inputs at orders 0…k, the rest at
     /// 0…k−1 must be in place.
     pub eps_ddot_order: fn(&mut [Coefficients], usize) -> f64,
+    /// Slots of the pitch-only program.
+    pub pitch_slots: usize,
+    /// The same with roll and yaw identically zero ([`PITCH_ONLY_ZEROS`] not read): the
+    /// zeros folded at generation time, what they multiply dropped.
+    pub eps_ddot_order_pitch: fn(&mut [Coefficients], usize) -> f64,
 }
+
+/// The input slots the pitch-only program does not read: roll and yaw, their rates and
+/// accelerations (codegen's `series::PITCH_ONLY_ZEROS`).
+pub const PITCH_ONLY_ZEROS: [usize; 6] = [ANGLE, ANGLE + 2, RATE, RATE + 2, ACCEL, ACCEL + 2];
 
 /// The series of the platform motion Φ, Φ̇, Φ̈ at one time point, per axis.
 #[derive(Clone, Debug)]
@@ -132,9 +141,20 @@ pub fn one_coordinate(
     out: &mut [[f64; 2]],
 ) {
     assert!(order <= MAX_ORDER && out.len() > order);
-    if ws.slots.len() < model.slots {
-        ws.slots.resize(model.slots, [0.0; MAX_ORDER + 1]);
+    let slots = model.slots.max(model.pitch_slots);
+    if ws.slots.len() < slots {
+        ws.slots.resize(slots, [0.0; MAX_ORDER + 1]);
     }
+    let m = &ws.motion;
+    let still = |a: &[Coefficients; 3], axis: usize| a[axis][..=order].iter().all(|&v| v == 0.0);
+    let pitch_only = [0, 2]
+        .iter()
+        .all(|&axis| still(&m.angle, axis) && still(&m.rate, axis) && still(&m.accel, axis));
+    let program = if pitch_only {
+        model.eps_ddot_order_pitch
+    } else {
+        model.eps_ddot_order
+    };
     let c = &mut ws.slots[..];
     for axis in 0..3 {
         c[ANGLE + axis][..=order].copy_from_slice(&ws.motion.angle[axis][..=order]);
@@ -146,7 +166,7 @@ pub fn one_coordinate(
     c[EPS_DOT][0] = y[1];
     out[0] = *y;
     for k in 0..order {
-        let f = (model.eps_ddot_order)(c, k);
+        let f = program(c, k);
         let next = 1.0 / (k as f64 + 1.0);
         c[EPS][k + 1] = c[EPS_DOT][k] * next;
         c[EPS_DOT][k + 1] = f * next;
@@ -365,19 +385,23 @@ mod tests {
         f(x[EPS], x[EPS_DOT], &m, x[C_PTO])
     }
 
-    /// The generated series of ε̈ along given input series, to `order`.
-    fn generated_series(model: &SeriesModel, p: &[[f64; 3]; INPUTS], order: usize) -> Vec<f64> {
-        let mut c = vec![[0.0; MAX_ORDER + 1]; model.slots];
+    /// The series of ε̈ by `program` along given input series, to `order`.
+    fn generated_series(
+        program: fn(&mut [Coefficients], usize) -> f64,
+        slots: usize,
+        p: &[[f64; 3]; INPUTS],
+        order: usize,
+    ) -> Vec<f64> {
+        let mut c = vec![[0.0; MAX_ORDER + 1]; slots];
         for (i, q) in p.iter().enumerate() {
             c[i][..3].copy_from_slice(q);
         }
-        (0..=order)
-            .map(|k| (model.eps_ddot_order)(&mut c, k))
-            .collect()
+        (0..=order).map(|k| program(&mut c, k)).collect()
     }
 
-    /// The generated series code of every one-coordinate structure against the
-    /// generated ε̈ itself, at random points with the inputs moving as random quadratics:
+    /// The generated series code of every one-coordinate structure (both programs: any
+    /// motion, and pitch only with roll and yaw zero) against the generated ε̈ itself,
+    /// at random points with the inputs moving as random quadratics:
     /// orders 1–3 equal central differences of ε̈(τ) (errors O(h²)), and the series to
     /// order 16 sums to ε̈(τ) at τ = 0.1 and 0.2 to 1e-12 of the largest coefficient,
     /// which no wrong coefficient of order ≤ 16 would (a relative error δ of order k
@@ -395,9 +419,17 @@ mod tests {
         ];
         let mut rng = crate::integrate::test_problems::Lcg(7);
         for (name, model, f) in models {
-            for point in 0..20 {
-                let p = random_inputs(&mut rng);
-                let s = generated_series(&model, &p, 16);
+            for point in 0..40 {
+                let pitch_only = point % 2 == 1;
+                let mut p = random_inputs(&mut rng);
+                let s = if pitch_only {
+                    for i in PITCH_ONLY_ZEROS {
+                        p[i] = [0.0; 3];
+                    }
+                    generated_series(model.eps_ddot_order_pitch, model.pitch_slots, &p, 16)
+                } else {
+                    generated_series(model.eps_ddot_order, model.slots, &p, 16)
+                };
                 let at = |tau: f64| direct(f, &inputs_at(&p, tau));
                 let scale = s.iter().fold(1.0f64, |m, v| m.max(v.abs()));
                 assert_eq!(s[0], at(0.0), "{name} point {point}: order 0");

@@ -296,8 +296,10 @@ fn once_text(ops: codegen::expr::OpCount) -> String {
 }
 
 fn print_one_dof_counts(models: &codegen::models::Models) {
-    let series = codegen::emit::series::lower_full(&models.specialised);
-    println!("  taylor   specialised {}", series.cost());
+    use codegen::emit::series::{PITCH_ONLY_ZEROS, lower_full};
+    let general = lower_full(&models.specialised, &[]).cost();
+    let pitch = lower_full(&models.specialised, &PITCH_ONLY_ZEROS).cost();
+    println!("  taylor   specialised {general}; pitch only {pitch}");
     for d in [&models.specialised, &models.parametric] {
         for kind in codegen::ModelKind::ALL {
             let m = d.model(kind);

@@ -125,9 +125,13 @@ impl Program {
     }
 }
 
+/// The input slots that are zero in the pitch-only program: roll and yaw with their
+/// rates and accelerations (gyro-engine's `series::PITCH_ONLY_ZEROS`).
+pub const PITCH_ONLY_ZEROS: [usize; 6] = [2, 4, 5, 7, 8, 10];
+
 /// Lowers the full model's ε̈ of one flavour (the specialised one: its numbers are
-/// folded, so every leaf is an input).
-pub fn lower_full(d: &Derivation) -> Program {
+/// folded, so every leaf is an input), the inputs `zero` being identically zero.
+pub fn lower_full(d: &Derivation, zero: &[usize]) -> Program {
     let pool = &d.system.pool;
     let model = d.model(ModelKind::Full);
     let inputs: FxHashMap<ExprId, usize> = d
@@ -141,6 +145,7 @@ pub fn lower_full(d: &Derivation) -> Program {
     let mut l = Lowering {
         pool,
         inputs,
+        zero: zero.to_vec(),
         memo: FxHashMap::default(),
         products: FxHashMap::default(),
         powers: FxHashMap::default(),
@@ -149,9 +154,115 @@ pub fn lower_full(d: &Derivation) -> Program {
         next: INPUTS,
     };
     let root = l.lower(model.outputs[0]);
-    Program {
+    eliminate_dead(Program {
         slots: l.next,
         ops: l.ops,
+        root,
+    })
+}
+
+/// The slots an operation reads.
+fn reads(op: &Op) -> Vec<usize> {
+    match op {
+        Op::Lin { terms, .. } => terms.iter().map(|&(_, i)| i).collect(),
+        Op::Mul { a, b, .. } => vec![*a, *b],
+        Op::Square { a, .. } => vec![*a],
+        // A quotient reads its own lower orders too, which it writes itself.
+        Op::Div { num, den, .. } => vec![*num, *den],
+        Op::Recip { den, .. } => vec![*den],
+        Op::SinCos { arg, .. } => vec![*arg],
+    }
+}
+
+/// The slots an operation writes.
+fn writes(op: &Op) -> Vec<usize> {
+    match op {
+        Op::Lin { out, .. }
+        | Op::Mul { out, .. }
+        | Op::Square { out, .. }
+        | Op::Div { out, .. }
+        | Op::Recip { out, .. } => vec![*out],
+        Op::SinCos { sin, cos, .. } => vec![*sin, *cos],
+    }
+}
+
+/// Drops the operations the output does not depend on (those under a factor that
+/// turned out zero) and numbers the remaining slots densely after the inputs.
+fn eliminate_dead(p: Program) -> Program {
+    let mut live = vec![false; p.slots];
+    live[..INPUTS].iter_mut().for_each(|l| *l = true);
+    if let Val::Slot(_, i) = p.root {
+        live[i] = true;
+    }
+    let mut keep = vec![false; p.ops.len()];
+    for (n, op) in p.ops.iter().enumerate().rev() {
+        if writes(op).iter().any(|&w| live[w] && w >= INPUTS) {
+            keep[n] = true;
+            for r in reads(op) {
+                live[r] = true;
+            }
+            // A sin/cos pair is computed together: both halves stay.
+            for w in writes(op) {
+                live[w] = true;
+            }
+        }
+    }
+    let mut renumber: Vec<usize> = (0..p.slots).collect();
+    let mut next = INPUTS;
+    for (slot, r) in renumber.iter_mut().enumerate().skip(INPUTS) {
+        if live[slot] {
+            *r = next;
+            next += 1;
+        }
+    }
+    let m = |i: usize| renumber[i];
+    let ops = p
+        .ops
+        .into_iter()
+        .zip(keep)
+        .filter(|(_, k)| *k)
+        .map(|(op, _)| match op {
+            Op::Lin {
+                out,
+                terms,
+                constant,
+            } => Op::Lin {
+                out: m(out),
+                terms: terms.into_iter().map(|(s, i)| (s, m(i))).collect(),
+                constant,
+            },
+            Op::Mul { out, a, b } => Op::Mul {
+                out: m(out),
+                a: m(a),
+                b: m(b),
+            },
+            Op::Square { out, a } => Op::Square {
+                out: m(out),
+                a: m(a),
+            },
+            Op::Div { out, num, den } => Op::Div {
+                out: m(out),
+                num: m(num),
+                den: m(den),
+            },
+            Op::Recip { out, den } => Op::Recip {
+                out: m(out),
+                den: m(den),
+            },
+            Op::SinCos { sin, cos, arg } => Op::SinCos {
+                sin: m(sin),
+                cos: m(cos),
+                arg: m(arg),
+            },
+        })
+        .collect();
+    let root = match p.root {
+        Val::Slot(s, i) => Val::Slot(s, m(i)),
+        v => v,
+    };
+    Program {
+        slots: next,
+        ops,
         root,
     }
 }
@@ -159,6 +270,8 @@ pub fn lower_full(d: &Derivation) -> Program {
 struct Lowering<'a> {
     pool: &'a Pool,
     inputs: FxHashMap<ExprId, usize>,
+    /// Input slots that are identically zero.
+    zero: Vec<usize>,
     memo: FxHashMap<ExprId, Val>,
     products: FxHashMap<(usize, usize), usize>,
     powers: FxHashMap<(usize, u32), usize>,
@@ -184,7 +297,11 @@ impl Lowering<'_> {
                     .inputs
                     .get(&e)
                     .expect("the specialised full model reads only the runtime inputs");
-                Val::Slot(1.0, slot)
+                if self.zero.contains(&slot) {
+                    Val::Num(0.0)
+                } else {
+                    Val::Slot(1.0, slot)
+                }
             }
             Node::Add(ts) => self.sum(&ts),
             Node::Mul(fs) => self.product(&fs),
@@ -254,6 +371,9 @@ impl Lowering<'_> {
                     num.push(i);
                 }
             }
+        }
+        if scale == 0.0 {
+            return Val::Num(0.0);
         }
         let num = self.chain(&num);
         let den = self.chain(&den);
@@ -419,24 +539,16 @@ fn emit_op(op: &Op) -> TokenStream {
     }
 }
 
-/// The file `taylor.rs` of a one-coordinate structure: the full model's series, specialised.
-pub fn taylor_file(d: &Derivation) -> TokenStream {
-    let program = lower_full(d);
-    let stmts = program.ops.iter().map(emit_op);
-    let result = match program.root {
-        Val::Num(x) => {
-            let v = super::expr::float_literal(x);
-            quote! { at_order_0(k, #v) }
-        }
-        Val::Slot(s, i) => {
-            let i = lit(i);
-            scaled(s, quote! { c[#i][k] })
-        }
-    };
-    let mut helpers = vec![quote! { Coefficients }, quote! { SeriesModel }];
-    let uses = |f: fn(&Op) -> bool| program.ops.iter().any(f);
+/// The helpers of `crate::series` that `programs` call.
+fn helpers(programs: &[&Program]) -> Vec<TokenStream> {
+    let uses = |f: fn(&Op) -> bool| programs.iter().any(|p| p.ops.iter().any(f));
     let needs_constant = uses(|op| matches!(op, Op::Lin { constant, .. } if *constant != 0.0))
-        || matches!(program.root, Val::Num(_));
+        || programs.iter().any(|p| matches!(p.root, Val::Num(_)));
+    let mut helpers = vec![
+        quote! { Coefficients },
+        quote! { MAX_ORDER },
+        quote! { SeriesModel },
+    ];
     for (used, name) in [
         (needs_constant, quote! { at_order_0 }),
         (uses(|op| matches!(op, Op::Mul { .. })), quote! { cauchy }),
@@ -458,34 +570,78 @@ pub fn taylor_file(d: &Derivation) -> TokenStream {
             helpers.push(name);
         }
     }
-    let slots = lit(program.slots);
-    let cost = program.cost().to_string();
+    helpers
+}
+
+/// One program as `pub fn NAME(c, k) -> f64` over `SLOTS` slots.
+fn program_function(program: &Program, name: &str, slots: &str, doc: &str) -> TokenStream {
+    let stmts = program.ops.iter().map(emit_op);
+    let result = match program.root {
+        Val::Num(x) => {
+            let v = super::expr::float_literal(x);
+            quote! { at_order_0(k, #v) }
+        }
+        Val::Slot(s, i) => {
+            let i = lit(i);
+            scaled(s, quote! { c[#i][k] })
+        }
+    };
+    let (name, slots) = (super::expr::ident(name), super::expr::ident(slots));
+    quote! {
+        #[doc = #doc]
+        pub fn #name(c: &mut [Coefficients], k: usize) -> f64 {
+            assert!(k <= MAX_ORDER, "order {k} above MAX_ORDER");
+            let c: &mut [Coefficients; #slots] = (&mut c[..#slots]).try_into().expect("enough slots");
+            #(#stmts)*
+            #result
+        }
+    }
+}
+
+/// The file `taylor.rs` of a one-coordinate structure: the full model's series,
+/// specialised, for any platform motion and for pitch alone (roll and yaw identically
+/// zero, the paper's case: the zeros folded, what they multiply dropped).
+pub fn taylor_file(d: &Derivation) -> TokenStream {
+    let general = lower_full(d, &[]);
+    let pitch = lower_full(d, &PITCH_ONLY_ZEROS);
+    let helpers = helpers(&[&general, &pitch]);
     let module_doc = format!(
         " The full model's ε̈ as Taylor series, specialised: order k of every temporary from \
-         the orders below (codegen/src/emit/series.rs says how). {} operations, {cost}.",
-        program.ops.len()
+         the orders below (codegen/src/emit/series.rs says how). Any motion: {} operations, \
+         {}; pitch only: {} operations, {}.",
+        general.ops.len(),
+        general.cost(),
+        pitch.ops.len(),
+        pitch.cost()
     );
-    let fn_doc = " Order k of every temporary of the full model, and so the k-th Taylor \
-                  coefficient of ε̈; the input slots (`series::INPUTS`) must hold orders \
-                  0…k, the other slots orders 0…k−1.";
+    let doc = " Order k of every temporary of the full model, and so the k-th Taylor \
+               coefficient of ε̈; the input slots (`series::INPUTS`) must hold orders \
+               0…k, the other slots orders 0…k−1.";
+    let pitch_doc = " As [`eps_ddot_order`] with roll and yaw (angles, rates, \
+                     accelerations) identically zero; their slots are not read.";
+    let f_general = program_function(&general, "eps_ddot_order", "SLOTS", doc);
+    let f_pitch = program_function(&pitch, "eps_ddot_order_pitch", "PITCH_SLOTS", pitch_doc);
+    let (slots, pitch_slots) = (lit(general.slots), lit(pitch.slots));
     quote! {
         #![doc = #module_doc]
         use crate::series::{#(#helpers),*};
 
-        /// Coefficient slots of the program, the twelve inputs first.
+        /// Coefficient slots of [`eps_ddot_order`], the twelve inputs first.
         pub const SLOTS: usize = #slots;
 
-        #[doc = #fn_doc]
-                pub fn eps_ddot_order(c: &mut [Coefficients], k: usize) -> f64 {
-            let c: &mut [Coefficients; SLOTS] = (&mut c[..SLOTS]).try_into().expect("SLOTS slots");
-            #(#stmts)*
-            #result
-        }
+        /// Coefficient slots of [`eps_ddot_order_pitch`], the twelve inputs first.
+        pub const PITCH_SLOTS: usize = #pitch_slots;
+
+        #f_general
+
+        #f_pitch
 
         /// The series of the full model for the Taylor integrator.
         pub const SERIES: SeriesModel = SeriesModel {
             slots: SLOTS,
             eps_ddot_order,
+            pitch_slots: PITCH_SLOTS,
+            eps_ddot_order_pitch,
         };
     }
 }
@@ -504,6 +660,7 @@ mod tests {
         let mut l = Lowering {
             pool: &p,
             inputs: [(x, 0)].into_iter().collect(),
+            zero: Vec::new(),
             memo: FxHashMap::default(),
             products: FxHashMap::default(),
             powers: FxHashMap::default(),

@@ -50,40 +50,41 @@ fn max_difference(a: &[State], b: &[State], i: usize) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// DOP853, RK4 and Taylor agree on the damped harmonic case (20 s, c_PTO 4000, 8°,
-/// T = 2π): every 0.1 s of dense output, ε and ε̇ within 1e-8 of DOP853 at 1e-12.
+/// DOP853, RK4 and Taylor agree on the damped harmonic case (20 s, c_PTO 4000, 8°
+/// pitch, T = 2π; and with 3° roll and 2° yaw added, which takes the general series
+/// program instead of the pitch-only one): every 0.1 s of dense output, ε and ε̇ within
+/// 1e-8 of DOP853 at 1e-12.
 #[test]
 fn three_integrators_agree() {
-    let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], TAU).unwrap();
-    let cfg = RunConfig::new(20.0, PtoLaw::Constant(4000.0));
-    let reference = gridded(
-        &waves,
-        &cfg.with_integrator(Integrator::dop853(1e-12, 1e-12)),
-        0.1,
-    )
-    .0;
-    let rk4 = gridded(
-        &waves,
-        &cfg.with_integrator(Integrator::Rk4 { step: 1e-3 }),
-        0.1,
-    )
-    .0;
-    let (taylor, o) = gridded(
-        &waves,
-        &cfg.with_integrator(Integrator::Taylor(Taylor::new(1e-12, 1e-12))),
-        0.1,
-    );
-    for i in 0..2 {
-        let (dr, dt) = (
-            max_difference(&reference, &rk4, i),
-            max_difference(&reference, &taylor, i),
-        );
-        assert!(dr < 1e-8, "component {i}: RK4 off DOP853 by {dr:e}");
-        assert!(dt < 1e-8, "component {i}: Taylor off DOP853 by {dt:e}");
+    for amplitude in [[0.0, 8.0, 0.0], [3.0, 8.0, 2.0]] {
+        let waves = Harmonic::from_degrees(amplitude, TAU).unwrap();
+        let cfg = RunConfig::new(20.0, PtoLaw::Constant(4000.0));
+        let dop = Integrator::dop853(1e-12, 1e-12);
+        let reference = gridded(&waves, &cfg.with_integrator(dop), 0.1).0;
+        let rk4 = gridded(
+            &waves,
+            &cfg.with_integrator(Integrator::Rk4 { step: 1e-3 }),
+            0.1,
+        )
+        .0;
+        let taylor = Integrator::Taylor(Taylor::new(1e-12, 1e-12));
+        let (taylor, o) = gridded(&waves, &cfg.with_integrator(taylor), 0.1);
+        for i in 0..2 {
+            let dr = max_difference(&reference, &rk4, i);
+            let dt = max_difference(&reference, &taylor, i);
+            assert!(
+                dr < 1e-8,
+                "{amplitude:?} component {i}: RK4 off DOP853 by {dr:e}"
+            );
+            assert!(
+                dt < 1e-8,
+                "{amplitude:?} component {i}: Taylor off DOP853 by {dt:e}"
+            );
+        }
+        // It moved, and the Taylor run took steps far longer than RK4's.
+        assert!(reference.iter().any(|y| y[1].abs() > 0.1));
+        assert!(o.stats.accepted < 2_000, "{} steps", o.stats.accepted);
     }
-    // It moved, and the Taylor run took steps far longer than RK4's.
-    assert!(reference.iter().any(|y| y[1].abs() > 0.1));
-    assert!(o.stats.accepted < 2_000, "{} steps", o.stats.accepted);
 }
 
 /// The accuracy target: over the first 200 s of the paper's chirp (c_PTO 0 and
