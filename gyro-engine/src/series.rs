@@ -307,16 +307,23 @@ pub fn sin_cos_order(a: &[f64], s: &[f64], c: &[f64], k: usize) -> (f64, f64) {
     (ss * inv, -cc * inv)
 }
 
-/// The series of `cos φ` (and `sin φ`) to order `order` from the series of φ: both
-/// arrays get orders 0…`order`.
-pub fn cos_sin_of(phase: &[f64], order: usize, cos: &mut [f64], sin: &mut [f64]) {
+/// The series of `cos φ` (and `sin φ`) to order `order` from the series of φ, whose
+/// coefficients above `degree` vanish (2 for a quadratic phase: the recurrence's sums
+/// then have at most two terms): both arrays get orders 0…`order`.
+pub fn cos_sin_of(phase: &[f64], degree: usize, order: usize, cos: &mut [f64], sin: &mut [f64]) {
     let (s0, c0) = phase[0].sin_cos();
     sin[0] = s0;
     cos[0] = c0;
     for k in 1..=order {
-        let (s, c) = sin_cos_order(phase, sin, cos, k);
-        sin[k] = s;
-        cos[k] = c;
+        let (mut ss, mut cc) = (0.0, 0.0);
+        for j in 1..=k.min(degree) {
+            let ja = j as f64 * phase[j];
+            ss += ja * cos[k - j];
+            cc += ja * sin[k - j];
+        }
+        let inv = 1.0 / k as f64;
+        sin[k] = ss * inv;
+        cos[k] = -cc * inv;
     }
 }
 

@@ -22,10 +22,17 @@ use std::f64::consts::TAU;
 /// Orders of the angle's series: two more than the motion's (rate, acceleration).
 const ANGLE_ORDERS: usize = MAX_ORDER + 3;
 
-/// `A_i cos φ` on every axis, from φ's series `phase` (orders 0…order+2).
-fn cosine_series(amplitude: &[f64; 3], phase: &[f64], order: usize, out: &mut MotionSeries) {
+/// `A_i cos φ` on every axis, from φ's series `phase` (orders 0…order+2, none above
+/// `degree`).
+fn cosine_series(
+    amplitude: &[f64; 3],
+    phase: &[f64],
+    degree: usize,
+    order: usize,
+    out: &mut MotionSeries,
+) {
     let (mut cos, mut sin) = ([0.0; ANGLE_ORDERS], [0.0; ANGLE_ORDERS]);
-    cos_sin_of(phase, order + 2, &mut cos, &mut sin);
+    cos_sin_of(phase, degree, order + 2, &mut cos, &mut sin);
     for (axis, &a) in amplitude.iter().enumerate() {
         let angle: [f64; ANGLE_ORDERS] = std::array::from_fn(|k| a * cos[k]);
         out.set_axis(axis, &angle, order);
@@ -38,7 +45,7 @@ impl Harmonic {
         let mut phase = [0.0; ANGLE_ORDERS];
         phase[0] = self.omega() * t;
         phase[1] = self.omega();
-        cosine_series(&self.amplitude(), &phase, order, out);
+        cosine_series(&self.amplitude(), &phase, 1, order, out);
         f64::INFINITY
     }
 }
@@ -50,6 +57,7 @@ impl Chirp {
         let mut phase = [0.0; ANGLE_ORDERS];
         phase[0] = self.phase(t);
         let d = self.duration();
+        let mut degree = 1;
         let horizon = if t < 0.0 {
             phase[1] = TAU / self.start_period();
             0.0
@@ -63,6 +71,7 @@ impl Chirp {
                     let k = (1.0 / p1 - 1.0 / p0) / d;
                     phase[1] = TAU * (1.0 / p0 + k * t);
                     phase[2] = 0.5 * TAU * k;
+                    degree = 2;
                 }
                 Sweep::Period => {
                     let kappa = (p1 - p0) / d;
@@ -73,11 +82,12 @@ impl Chirp {
                         phase[n + 1] = term / (n as f64 + 1.0);
                         term *= -kappa / p;
                     }
+                    degree = order + 2;
                 }
             }
             d
         };
-        cosine_series(&self.amplitude(), &phase, order, out);
+        cosine_series(&self.amplitude(), &phase, degree, order, out);
         horizon
     }
 }

@@ -97,9 +97,13 @@ impl Solver for Taylor {
         let mut ws = Workspace::new();
         let mut c = [[0.0; N]; MAX_ORDER + 1];
         let mut out = Outcome::at_start(t0, y0);
-        // Ask once before the run, so a system without series fails before `begin`.
-        sys.series(t0, &y0, p, &mut ws, &mut c[..=p])
-            .map_err(|e| IntegrateError::InvalidArgument(format!("Taylor: {}", e.0)))?;
+        let series = |sys: &mut S, t: f64, y: &[f64; N], c: &mut [[f64; N]], ws: &mut Workspace| {
+            sys.series(t, y, p, ws, &mut c[..=p])
+                .map_err(|e| IntegrateError::InvalidArgument(format!("Taylor: {}", e.0)))
+        };
+        // The first series before `begin`, so a system without series fails first.
+        let mut horizon = series(sys, t0, &y0, &mut c, &mut ws)?;
+        out.stats.rhs_evals += 1;
         observer.begin(t0, &y0, t_end);
         if t_end == t0 {
             return Ok(out);
@@ -117,10 +121,6 @@ impl Solver for Taylor {
                     t_end,
                 });
             }
-            let horizon = sys
-                .series(t, &y, p, &mut ws, &mut c[..=p])
-                .map_err(|e| IntegrateError::InvalidArgument(format!("Taylor: {}", e.0)))?;
-            out.stats.rhs_evals += 1;
             let coeffs = &c[..=p];
             if !coeffs.iter().all(finite) {
                 return Err(IntegrateError::non_finite(t, &y, 0.0));
@@ -173,6 +173,8 @@ impl Solver for Taylor {
                 out.stopped_early = true;
                 break;
             }
+            horizon = series(sys, t, &y, &mut c, &mut ws)?;
+            out.stats.rhs_evals += 1;
         }
         Ok(out)
     }
