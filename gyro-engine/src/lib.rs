@@ -38,6 +38,7 @@ pub mod output;
 pub mod periodic;
 pub mod provenance;
 pub mod pto;
+pub mod series;
 pub mod simulate;
 pub mod studies;
 pub mod text;
