@@ -38,13 +38,19 @@ fn every_law_reports_its_metrics_with_both_integrators() {
             "--coulomb-rate",
             "0.01",
         ],
+        &["--pto-law", "latching", "--latch-hold", "0.3"],
+        &["--pto-law", "declutching", "--declutch-time", "0.5"],
     ];
     for law in laws {
         for integrator in [
             &["--integrator", "dop853"][..],
             &["--integrator", "rk4", "--step", "1e-3"],
         ] {
-            let mut args = vec!["--c-pto", "4000"];
+            // At 8°, T = 5 s and c_PTO = 4000 the gyro ends up rotating (ε̇ < 0 throughout:
+            // nothing to latch after the start); at 20,000 it oscillates and stops twice a
+            // period.
+            let switching = matches!(law[1], "latching" | "declutching");
+            let mut args = vec!["--c-pto", if switching { "20000" } else { "4000" }];
             args.extend_from_slice(law);
             args.extend_from_slice(integrator);
             let v = json(&args);
@@ -72,8 +78,66 @@ fn every_law_reports_its_metrics_with_both_integrators() {
             if law[1] == "rated" {
                 assert!(peak <= 5000.0 * (1.0 + 1e-12));
             }
+            // The switching laws count their switches (two stops per 5 s period over
+            // 30 s, each with its end: about 24); the others have none.
+            match law[1] {
+                "latching" | "declutching" => {
+                    let n = m["switches"].as_u64().unwrap();
+                    assert!((20..=26).contains(&n), "{args:?}: {n}");
+                }
+                _ => assert!(m.get("switches").is_none(), "{args:?}"),
+            }
         }
     }
+}
+
+/// The CSV of a switching law: latched rows hold ε with ε̇ = 0 exactly; declutched rows
+/// absorb nothing (power_w = 0) while the gyro moves.
+#[test]
+fn latched_and_declutched_rows() {
+    let csv = |law: &[&str]| {
+        let mut all = vec![
+            "simulate",
+            "--duration",
+            "30",
+            "--period",
+            "5",
+            "--c-pto",
+            "20000",
+            "--dt-out",
+            "0.01",
+            "--out",
+            "-",
+            "--quiet",
+        ];
+        all.extend_from_slice(law);
+        let o = run(&all);
+        assert_eq!(o.code, 0, "{law:?}: {}", o.stderr);
+        let rows: Vec<Vec<f64>> = o
+            .stdout
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 3001);
+        rows
+    };
+    // Columns t,eps,eps_dot,power_w,...
+    let latched = csv(&["--pto-law", "latching", "--latch-hold", "0.5"]);
+    let held = latched.iter().filter(|r| r[2] == 0.0).count();
+    // About 12 holds of 0.5 s at 100 rows/s.
+    assert!(held > 400, "{held}");
+    let declutched = csv(&["--pto-law", "declutching", "--declutch-time", "0.5"]);
+    let idle = declutched
+        .iter()
+        .filter(|r| r[3] == 0.0 && r[2] != 0.0)
+        .count();
+    assert!(idle > 400, "{idle}");
+    let damper = csv(&[]);
+    assert_eq!(
+        damper.iter().filter(|r| r[3] == 0.0 && r[2] != 0.0).count(),
+        0
+    );
 }
 
 #[test]

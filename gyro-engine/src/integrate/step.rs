@@ -131,6 +131,34 @@ impl<const N: usize> Step<'_, N> {
         f(&step)
     }
 
+    /// This step shown to `f` as an inner step of a longer run (`last` false), with the
+    /// same end points and dense output: a switched run (`simulate::run_switched`) is a
+    /// chain of integrations, and only the chain's last step is the run's last.
+    pub(crate) fn as_inner<R>(&self, f: impl FnOnce(&Step<'_, N>) -> R) -> R {
+        let mut make = || self.high_coefficients();
+        let interp = match &self.interp {
+            Interp::Hermite => Interp::Hermite,
+            Interp::Hairer { .. } => Interp::Hairer {
+                make: RefCell::new(&mut make),
+                // Counted by this step, whose coefficients `make` fills.
+                cost: 0,
+                high: Cell::new(None),
+            },
+        };
+        let step = Step {
+            t_old: self.t_old,
+            t_new: self.t_new,
+            y_old: self.y_old,
+            y_new: self.y_new,
+            f_old: self.f_old,
+            f_new: self.f_new,
+            last: false,
+            h: self.h,
+            interp,
+        };
+        f(&step)
+    }
+
     /// Hairer's `rcont5..rcont8`, made on first use (DOP853 only).
     fn high_coefficients(&self) -> [[f64; N]; 4] {
         match &self.interp {

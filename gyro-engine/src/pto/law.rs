@@ -52,6 +52,26 @@ pub enum Control {
         /// ω_C, rad/s (> 0).
         rate_scale: f64,
     },
+    /// Latching: the damper, and at every stop of the precession (ε̇ crossing zero) a brake
+    /// holds ε for `hold` seconds (ε̇ = 0, ε̈ = 0, the generator's torque and power zero:
+    /// the brake's reaction torque does no work). The stops are events located on the
+    /// dense output ([`crate::simulate::run_switched`]); `latched` is the mode the run is
+    /// in (false at the start of a run).
+    Latching {
+        /// T_L, the hold time, s (> 0).
+        hold: f64,
+        /// Whether the brake holds now.
+        latched: bool,
+    },
+    /// Declutching: the damper, disengaged for `duration` seconds after every stop of the
+    /// precession (ε̇ crossing zero): τ = 0 and P = 0 while declutched, the gyro free.
+    /// `declutched` is the mode the run is in (false at the start of a run).
+    Declutching {
+        /// T_D, the time the PTO stays disengaged, s (> 0).
+        duration: f64,
+        /// Whether the PTO is disengaged now.
+        declutched: bool,
+    },
 }
 
 /// The smoothing rate ω_C of the Coulomb law when none is given, rad/s: a thousandth of
@@ -93,7 +113,15 @@ impl Control {
             Control::Saturated { .. } => "saturated",
             Control::Rated { .. } => "rated",
             Control::Coulomb { .. } => "coulomb",
+            Control::Latching { .. } => "latching",
+            Control::Declutching { .. } => "declutching",
         }
+    }
+
+    /// Whether the law switches between modes at events (latching, declutching): such a
+    /// run goes through [`crate::simulate::run_switched`].
+    pub fn is_switching(&self) -> bool {
+        matches!(self, Control::Latching { .. } | Control::Declutching { .. })
     }
 
     /// k_PTO, N m/rad (0 for the laws without a spring).
@@ -102,7 +130,10 @@ impl Control {
             Control::SpringDamper { stiffness }
             | Control::Saturated { stiffness, .. }
             | Control::Rated { stiffness, .. } => stiffness,
-            Control::Damper | Control::Coulomb { .. } => 0.0,
+            Control::Damper
+            | Control::Coulomb { .. }
+            | Control::Latching { .. }
+            | Control::Declutching { .. } => 0.0,
         }
     }
 
@@ -122,7 +153,9 @@ impl Control {
             Control::Damper | Control::SpringDamper { .. } => {
                 Control::SpringDamper { stiffness: k }
             }
-            c @ Control::Coulomb { .. } => c,
+            c @ (Control::Coulomb { .. }
+            | Control::Latching { .. }
+            | Control::Declutching { .. }) => c,
         }
     }
 }
@@ -189,6 +222,15 @@ impl Pto {
             Control::Coulomb { torque, rate_scale } => {
                 -c * eps_dot - torque * (eps_dot / rate_scale).tanh()
             }
+            // Latched, ε̇ = 0: the generator's torque is zero (the brake holds).
+            Control::Latching { .. } => -c * eps_dot,
+            Control::Declutching { declutched, .. } => {
+                if declutched {
+                    0.0
+                } else {
+                    -c * eps_dot
+                }
+            }
         }
     }
 
@@ -243,6 +285,9 @@ pub fn eps_ddot<M: EquationOfMotion + ?Sized>(
 ) -> f64 {
     if pto.is_damper() {
         model.eps_ddot(eps, eps_dot, motion, pto.damping.c_pto(t))
+    } else if let Control::Latching { latched: true, .. } = pto.control {
+        // The brake holds ε: whatever the forcing, ε̈ = 0 (its reaction torque balances it).
+        0.0
     } else {
         eps_ddot_with_torque(model, eps, eps_dot, motion, pto.torque(t, eps, eps_dot))
     }

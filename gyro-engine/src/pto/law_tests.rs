@@ -187,6 +187,20 @@ fn laws() -> Vec<Pto> {
                 rate_scale: 1e-2,
             },
         ),
+        Pto::new(
+            c,
+            Control::Latching {
+                hold: 0.3,
+                latched: false,
+            },
+        ),
+        Pto::new(
+            c,
+            Control::Declutching {
+                duration: 0.5,
+                declutched: false,
+            },
+        ),
     ]
 }
 
@@ -199,7 +213,8 @@ fn every_law_runs_with_both_integrators_and_agrees() {
             let cfg = RunConfig::new(40.0, pto).with_integrator(integrator);
             let mut meter = PowerMeter::new(pto);
             let mut metrics = PtoMeter::new(pto);
-            simulate::run(&model, &waves, &cfg, &mut (&mut meter, &mut metrics)).unwrap();
+            // A law that does not switch runs as `simulate::run` would (one segment).
+            simulate::run_switched(&model, &waves, &cfg, &mut (&mut meter, &mut metrics)).unwrap();
             (meter.mean_w(), metrics.metrics())
         };
         let (dop, m_dop) = mean(Integrator::dop853(1e-10, 1e-10));
@@ -223,7 +238,10 @@ fn every_law_runs_with_both_integrators_and_agrees() {
             Control::Rated { max_power, .. } => {
                 assert!(m_dop.peak_power_w <= max_power * (1.0 + 1e-12))
             }
-            Control::Damper | Control::Coulomb { .. } => {
+            Control::Damper
+            | Control::Coulomb { .. }
+            | Control::Latching { .. }
+            | Control::Declutching { .. } => {
                 assert_eq!(m_dop.reactive_fraction, 0.0, "{name}")
             }
             Control::SpringDamper { .. } => assert!(m_dop.reactive_fraction > 0.0),

@@ -32,6 +32,10 @@ pub struct PtoMetrics {
     pub reactive_fraction: f64,
     /// The largest |ε̇|, rad/s.
     pub max_eps_dot: f64,
+    /// For a switching law (latching, declutching): the number of switches in the run
+    /// (each latch and release, declutch and engagement; set by whoever ran it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub switches: Option<u64>,
 }
 
 /// Accumulates [`PtoMetrics`] from the steps of a run: an [`Observer`] that never stops
@@ -42,7 +46,7 @@ pub struct PtoMetrics {
 /// power meter locates them).
 #[derive(Clone, Debug)]
 pub struct PtoMeter {
-    pto: Pto,
+    pub(crate) pto: Pto,
     angle: usize,
     rate: usize,
     t_first: Option<f64>,
@@ -110,6 +114,7 @@ impl PtoMeter {
                 f64::NAN
             },
             max_eps_dot: self.max_rate,
+            switches: None,
         }
     }
 }

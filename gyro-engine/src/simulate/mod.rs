@@ -56,9 +56,13 @@ use crate::model::{EquationOfMotion, PlatformMotion};
 use crate::pto::{self, Control, Pto};
 
 pub mod coordinate;
+pub mod switched;
 pub mod tree;
 
 pub use coordinate::{DynCoordinate, OneCoordinate, StudyModel, TreeCoordinate};
+pub use switched::{
+    FollowsPto, Ignoring, PtoCell, Switch, SwitchKind, SwitchedOutcome, run_switched,
+};
 
 #[cfg(test)]
 mod tests;
@@ -199,7 +203,8 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> System for Rhs<'_, M,
 /// The integrator's: step-size underflow, step budget exceeded ([`Options::max_steps`])
 /// and a non-finite state, each carrying the time and the state where it happened
 /// ([`IntegrateError::time`], [`IntegrateError::state`]); invalid arguments (tolerances,
-/// step size, time span) as [`IntegrateError::InvalidArgument`].
+/// step size, time span) as [`IntegrateError::InvalidArgument`], and a switching law
+/// (latching, declutching), whose runs are [`run_switched`]'s.
 pub fn run<M, E, O>(
     model: &M,
     excitation: &E,
@@ -211,6 +216,12 @@ where
     E: Excitation + ?Sized,
     O: Observer,
 {
+    if cfg.pto.control.is_switching() {
+        return Err(IntegrateError::InvalidArgument(format!(
+            "the PTO law {} switches at events: run it with simulate::run_switched",
+            cfg.pto.control.name()
+        )));
+    }
     let mut rhs = Rhs {
         model,
         excitation,

@@ -309,8 +309,12 @@ impl OptimizeCase {
         let period = self.excitation.period();
         let settle = self.transient_periods as f64 * period;
         let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
+        // Every law through the switched driver (one segment unless the law switches; a
+        // switching law's window starts in its free mode).
         let y = if settle > 0.0 {
-            simulate::run(model, &self.excitation, &cfg, &mut NoObserver)?.y
+            simulate::run_switched(model, &self.excitation, &cfg, &mut NoObserver)?
+                .outcome
+                .y
         } else {
             cfg.y0
         };
@@ -321,7 +325,7 @@ impl OptimizeCase {
             ..cfg
         };
         let mut meter = PowerMeter::new(pto);
-        simulate::run(model, &self.excitation, &window, &mut meter)?;
+        simulate::run_switched(model, &self.excitation, &window, &mut meter)?;
         Ok(meter.mean_w())
     }
 

@@ -20,6 +20,10 @@ pub enum LawArg {
     Rated,
     /// τ = −c ε̇ − τ_C tanh(ε̇/ω_C) (needs --coulomb-torque).
     Coulomb,
+    /// The damper, latched (ε held) for --latch-hold s at every stop of the precession.
+    Latching,
+    /// The damper, disengaged for --declutch-time s after every stop of the precession.
+    Declutching,
 }
 
 /// The PTO's torque law.
@@ -49,6 +53,14 @@ pub struct PtoLawArgs {
     /// The rate ω_C over which `coulomb` smooths its sign, rad/s, > 0 [default: 1e-3].
     #[arg(long, value_name = "RAD_S", value_parser = num, allow_hyphen_values = true)]
     pub coulomb_rate: Option<Num>,
+
+    /// Hold time T_L of `latching`: how long the brake holds ε at each stop, s, > 0.
+    #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
+    pub latch_hold: Option<Num>,
+
+    /// Time T_D of `declutching`: how long the PTO stays disengaged after each stop, s, > 0.
+    #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
+    pub declutch_time: Option<Num>,
 }
 
 /// A checked torque-law choice, before the spec is known.
@@ -81,13 +93,15 @@ impl PtoLawArgs {
             .find_map(|(flag, n)| n.map(|_| flag))
     }
 
-    fn parameters(&self) -> [(&'static str, Option<&Num>); 5] {
+    fn parameters(&self) -> [(&'static str, Option<&Num>); 7] {
         [
             ("--k-pto", self.k_pto.as_ref()),
             ("--max-torque", self.max_torque.as_ref()),
             ("--max-power", self.max_power.as_ref()),
             ("--coulomb-torque", self.coulomb_torque.as_ref()),
             ("--coulomb-rate", self.coulomb_rate.as_ref()),
+            ("--latch-hold", self.latch_hold.as_ref()),
+            ("--declutch-time", self.declutch_time.as_ref()),
         ]
     }
 
@@ -110,6 +124,8 @@ impl PtoLawArgs {
             LawArg::Saturated => &["--k-pto", "--max-torque"],
             LawArg::Rated => &["--k-pto", "--max-power"],
             LawArg::Coulomb => &["--coulomb-torque", "--coulomb-rate"],
+            LawArg::Latching => &["--latch-hold"],
+            LawArg::Declutching => &["--declutch-time"],
         };
         let name = Control::from(law).name();
         for (flag, n) in self.parameters() {
@@ -156,6 +172,18 @@ impl PtoLawArgs {
                     None => DEFAULT_COULOMB_RATE,
                 },
             },
+            LawArg::Latching => Control::Latching {
+                hold: required("--latch-hold", name, self.latch_hold.as_ref(), |n| {
+                    positive("--latch-hold", n, "a hold time > 0 (s)")
+                })?,
+                latched: false,
+            },
+            LawArg::Declutching => Control::Declutching {
+                duration: required("--declutch-time", name, self.declutch_time.as_ref(), |n| {
+                    positive("--declutch-time", n, "a time > 0 (s)")
+                })?,
+                declutched: false,
+            },
         };
         Ok(ControlChoice::Given(control))
     }
@@ -178,6 +206,14 @@ impl From<LawArg> for Control {
             LawArg::Coulomb => Control::Coulomb {
                 torque: 1.0,
                 rate_scale: 1.0,
+            },
+            LawArg::Latching => Control::Latching {
+                hold: 1.0,
+                latched: false,
+            },
+            LawArg::Declutching => Control::Declutching {
+                duration: 1.0,
+                declutched: false,
             },
         }
     }
@@ -285,5 +321,53 @@ mod tests {
             ..PtoLawArgs::default()
         });
         assert_eq!(e, "--max-torque: expected a torque > 0 (N m), found -1");
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Latching),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(
+            e,
+            "--latch-hold: expected a value with --pto-law latching, found none"
+        );
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Declutching),
+            declutch_time: n("0"),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(e, "--declutch-time: expected a time > 0 (s), found 0");
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Declutching),
+            latch_hold: n("1"),
+            ..PtoLawArgs::default()
+        });
+        assert!(e.contains("--latch-hold with --pto-law declutching"), "{e}");
+    }
+
+    #[test]
+    fn latching_and_declutching_take_their_times() {
+        let a = PtoLawArgs {
+            pto_law: Some(LawArg::Latching),
+            latch_hold: n("0.4"),
+            ..PtoLawArgs::default()
+        };
+        assert_eq!(
+            a.validate().unwrap(),
+            ControlChoice::Given(Control::Latching {
+                hold: 0.4,
+                latched: false
+            })
+        );
+        let d = PtoLawArgs {
+            pto_law: Some(LawArg::Declutching),
+            declutch_time: n("1.5"),
+            ..PtoLawArgs::default()
+        };
+        assert_eq!(
+            d.validate().unwrap(),
+            ControlChoice::Given(Control::Declutching {
+                duration: 1.5,
+                declutched: false
+            })
+        );
     }
 }

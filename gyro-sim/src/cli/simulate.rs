@@ -6,6 +6,7 @@
 //! renamed onto the requested paths, on failure they are removed — a failed run leaves
 //! the requested paths as they were.
 
+use std::cell::Cell;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -17,7 +18,7 @@ use gyro_engine::integrate::{GridSampler, IntegrateError, Outcome, Solver, Step}
 use gyro_engine::model::EquationOfMotion;
 use gyro_engine::output::{ExcitationSummary, FinalState, Summary, write_sidecar};
 use gyro_engine::pto::{Control, Pto, PtoLaw, PtoMeter, PtoMetrics};
-use gyro_engine::simulate::{self, Integrator, PowerMeter, RunConfig, Sample};
+use gyro_engine::simulate::{self, Ignoring, Integrator, PowerMeter, PtoCell, RunConfig, Sample};
 use gyro_plot::plot::PlotLabels;
 
 use super::CliError;
@@ -431,24 +432,39 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
     let mut meter = PowerMeter::new(pto);
     let mut metrics = PtoMeter::new(pto);
     let mut progress = RunProgress::new(plan.quiet, run.t0, run.t_end);
-    let mut ticks = |step: &Step<'_>| {
+    let mut ticks = Ignoring(|step: &Step<'_>| {
         progress.tick(step.t_new);
         ControlFlow::Continue(())
-    };
+    });
+    // The PTO of the mode in force (a switching law's: zero power while declutched).
+    let current = Cell::new(pto);
     // Only sampled when something needs the rows: the dense output costs evaluations.
     let mut grid = outputs.wants_samples().then(|| {
         GridSampler::new(plan.dt_out, |t, y| {
-            outputs.push(&Sample::new(t, y, waves, &pto), &[])
+            outputs.push(&Sample::new(t, y, waves, &current.get()), &[])
         })
     });
-    let result = simulate::run(
+    let mut follow = PtoCell(&current);
+    // Every law through the switched driver: one segment unless the law switches.
+    let result = simulate::run_switched(
         &plan.equations,
         waves,
         &run,
-        &mut (&mut meter, &mut metrics, &mut ticks, &mut grid),
+        &mut (
+            &mut meter,
+            &mut metrics,
+            &mut ticks,
+            &mut (&mut follow, &mut grid),
+        ),
     );
     progress.finish();
-    let end = result.map_err(run_failed)?;
+    let switched = result.map_err(run_failed)?;
+    let switches = switched.switches.len() as u64;
+    let end = switched.outcome;
+    let mut metrics = metrics.metrics();
+    if pto.control.is_switching() {
+        metrics.switches = Some(switches);
+    }
     let (rows, csv_renamed, stdout_closed, columns) =
         match outputs.close(|| labels(plan, &meter))? {
             Closed::Done {
@@ -463,7 +479,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         mean_w: meter.mean_w(),
         max_w: meter.max_w(),
         energy_j: meter.energy_j(),
-        metrics: metrics.metrics(),
+        metrics,
         rows,
         csv_renamed,
         wall_time_s: started.elapsed().as_secs_f64(),
@@ -523,6 +539,10 @@ fn pto_text(pto: &Pto, c_f: f64) -> String {
         } => format!("rated, {damping}, k_PTO = {stiffness} N m/rad, P_max = {max_power} W"),
         Control::Coulomb { torque, rate_scale } => {
             format!("coulomb, {damping}, τ_C = {torque} N m, ω_C = {rate_scale} rad/s")
+        }
+        Control::Latching { hold, .. } => format!("latching, {damping}, T_L = {hold} s"),
+        Control::Declutching { duration, .. } => {
+            format!("declutching, {damping}, T_D = {duration} s")
         }
     }
 }
@@ -637,8 +657,11 @@ fn metrics_text(m: Option<&PtoMetrics>) -> String {
     let Some(m) = m else {
         return String::new();
     };
+    let switches = m
+        .switches
+        .map_or(String::new(), |n| format!(", {n} switches"));
     format!(
-        "  PTO law     {}: peak/mean {}, torque RMS {} N m, peak {} N m, reactive fraction {}, max dε/dt {} rad/s",
+        "  PTO law     {}: peak/mean {}, torque RMS {} N m, peak {} N m, reactive fraction {}, max dε/dt {} rad/s{switches}",
         m.law,
         short(m.peak_to_mean),
         short(m.rms_torque_nm),
