@@ -34,6 +34,15 @@ CASES = [
         ["--roll-deg", "2", "--pitch-deg", "6.5", "--chirp", "down", "--period-range", "4:9", "--c-pto-ramp", "0:6000", "--duration", "60", "--dt-out", "0.05", "--eps0", "0.3"],
     ),
     (dict(integrator="rk4", step=0.005, duration=10, model="handwritten"), ["--integrator", "rk4", "--step", "0.005", "--duration", "10", "--model", "handwritten"]),
+    # A switching law (docs/pto.md §1.3): the arrays and the switch count as the CLI's.
+    (
+        dict(period=5, c_pto=20000, duration=30, pto_law="latching", latch_hold=0.4),
+        ["--period", "5", "--c-pto", "20000", "--duration", "30", "--pto-law", "latching", "--latch-hold", "0.4"],
+    ),
+    (
+        dict(period=5, c_pto=20000, duration=30, pto_law="declutching", declutch_time=0.5),
+        ["--period", "5", "--c-pto", "20000", "--duration", "30", "--pto-law", "declutching", "--declutch-time", "0.5"],
+    ),
 ]
 
 

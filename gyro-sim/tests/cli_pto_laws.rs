@@ -169,6 +169,28 @@ fn the_damper_by_default_and_the_spec_law_when_no_flag() {
     // The flags override the spec's law.
     let over = json(&["--spec", s(&spec), "--c-pto", "4000", "--pto-law", "damper"]);
     assert_eq!(over["mean_power_w"], plain["mean_power_w"]);
+    // A switching law from the spec: `latch_hold` as `--latch-hold`.
+    let latched = dir.path().join("latched.toml");
+    let text = fs::read_to_string(workspace_file("model-spec/specs/horizontal-flywheel.toml"))
+        .unwrap()
+        .replacen(
+            "[pto]\n",
+            "[pto]\nlaw = \"latching\"\nlatch_hold = 0.4\n",
+            1,
+        );
+    fs::write(&latched, text).unwrap();
+    let from_spec = json(&["--spec", s(&latched), "--c-pto", "20000"]);
+    let flags = json(&[
+        "--c-pto",
+        "20000",
+        "--pto-law",
+        "latching",
+        "--latch-hold",
+        "0.4",
+    ]);
+    assert_eq!(from_spec["pto_metrics"]["law"], "latching");
+    assert!(from_spec["pto_metrics"]["switches"].as_u64().unwrap() > 0);
+    assert_eq!(from_spec["mean_power_w"], flags["mean_power_w"]);
 }
 
 #[test]

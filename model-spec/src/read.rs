@@ -55,6 +55,8 @@ const PTO: &[&str] = &[
     "max_power",
     "coulomb_torque",
     "coulomb_rate",
+    "latch_hold",
+    "declutch_time",
 ];
 /// `[joint.pto]`: the torque law and its parameters.
 const PTO_LAW: &[&str] = &[
@@ -64,6 +66,8 @@ const PTO_LAW: &[&str] = &[
     "max_power",
     "coulomb_torque",
     "coulomb_rate",
+    "latch_hold",
+    "declutch_time",
 ];
 const BODY: &[&str] = &["name", "frame", "mass", "inertia", "offset", "spin"];
 const SPIN: &[&str] = &["axis", "rate"];
@@ -338,6 +342,8 @@ impl<'s> Reader<'s> {
             max_power: number("max_power"),
             coulomb_torque: number("coulomb_torque"),
             coulomb_rate: number("coulomb_rate"),
+            latch_hold: number("latch_hold"),
+            declutch_time: number("declutch_time"),
         }
     }
 

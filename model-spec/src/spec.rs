@@ -181,19 +181,32 @@ pub enum PtoLawKind {
     Rated,
     /// τ = −c ε̇ − τ_C tanh(ε̇/ω_C).
     Coulomb,
+    /// The damper, latched for `latch_hold` s at every stop of the precession.
+    Latching,
+    /// The damper, disengaged for `declutch_time` s after every stop of the precession.
+    Declutching,
 }
 
 impl PtoLawKind {
     /// Every law, as the spec spells it.
-    pub const NAMES: &'static [&'static str] =
-        &["damper", "spring-damper", "saturated", "rated", "coulomb"];
+    pub const NAMES: &'static [&'static str] = &[
+        "damper",
+        "spring-damper",
+        "saturated",
+        "rated",
+        "coulomb",
+        "latching",
+        "declutching",
+    ];
     /// Every law, in the order of [`NAMES`](Self::NAMES).
-    pub const ALL: [PtoLawKind; 5] = [
+    pub const ALL: [PtoLawKind; 7] = [
         PtoLawKind::Damper,
         PtoLawKind::SpringDamper,
         PtoLawKind::Saturated,
         PtoLawKind::Rated,
         PtoLawKind::Coulomb,
+        PtoLawKind::Latching,
+        PtoLawKind::Declutching,
     ];
 
     /// The law's name in a spec.
@@ -209,6 +222,8 @@ impl PtoLawKind {
             PtoLawKind::Saturated => (&["max_torque"], &["stiffness", "max_torque"]),
             PtoLawKind::Rated => (&["max_power"], &["stiffness", "max_power"]),
             PtoLawKind::Coulomb => (&["coulomb_torque"], &["coulomb_torque", "coulomb_rate"]),
+            PtoLawKind::Latching => (&["latch_hold"], &["latch_hold"]),
+            PtoLawKind::Declutching => (&["declutch_time"], &["declutch_time"]),
         }
     }
 }
@@ -235,17 +250,25 @@ pub struct PtoControl {
     /// ω_C, rad/s, > 0 (the engine's default when absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coulomb_rate: Option<f64>,
+    /// T_L, the latching hold time, s, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latch_hold: Option<f64>,
+    /// T_D, the declutching time, s, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub declutch_time: Option<f64>,
 }
 
 impl PtoControl {
     /// Each parameter field's name and value.
-    pub fn parameters(&self) -> [(&'static str, Option<f64>); 5] {
+    pub fn parameters(&self) -> [(&'static str, Option<f64>); 7] {
         [
             ("stiffness", self.stiffness),
             ("max_torque", self.max_torque),
             ("max_power", self.max_power),
             ("coulomb_torque", self.coulomb_torque),
             ("coulomb_rate", self.coulomb_rate),
+            ("latch_hold", self.latch_hold),
+            ("declutch_time", self.declutch_time),
         ]
     }
 }

@@ -261,6 +261,8 @@ fn specs_round_trip_through_to_toml_string() {
         max_power: None,
         coulomb_torque: None,
         coulomb_rate: None,
+        latch_hold: None,
+        declutch_time: None,
     });
     reactive.validate().unwrap();
     specs.push(reactive);

@@ -102,6 +102,14 @@ impl Control {
                 torque: c.coulomb_torque.unwrap_or(0.0),
                 rate_scale: c.coulomb_rate.unwrap_or(DEFAULT_COULOMB_RATE),
             },
+            K::Latching => Control::Latching {
+                hold: c.latch_hold.unwrap_or(f64::INFINITY),
+                latched: false,
+            },
+            K::Declutching => Control::Declutching {
+                duration: c.declutch_time.unwrap_or(f64::INFINITY),
+                declutched: false,
+            },
         }
     }
 
@@ -421,6 +429,8 @@ mod tests {
             max_power: Some(7.0),
             coulomb_torque: None,
             coulomb_rate: None,
+            latch_hold: None,
+            declutch_time: None,
         };
         assert_eq!(
             Control::from_spec(Some(&spec)),

@@ -68,6 +68,8 @@ _PTO_LAW = {
     "max_power": _NUM,
     "coulomb_torque": _NUM,
     "coulomb_rate": _NUM,
+    "latch_hold": _NUM,
+    "declutch_time": _NUM,
 }
 # A hull's waves in metres (`--heading` apart: heading_sweep has `headings`).
 _SEA = {
@@ -477,6 +479,8 @@ def simulate(
     max_power: Optional[float] = None,
     coulomb_torque: Optional[float] = None,
     coulomb_rate: Optional[float] = None,
+    latch_hold: Optional[float] = None,
+    declutch_time: Optional[float] = None,
     duration: Optional[float] = None,
     dt_out: Optional[float] = None,
     eps0: Optional[float] = None,
@@ -508,7 +512,8 @@ def simulate(
     run instead), ``period_range=(3, 15)``, ``sweep="frequency"``, ``c_pto`` the spec's
     damping (or ``c_pto_ramp=(C0, C1)``), ``pto_law`` the spec's law or ``"damper"``
     (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
-    with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``:
+    with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``,
+    ``"latching"`` with ``latch_hold``, ``"declutching"`` with ``declutch_time``:
     docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
     ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``),
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
@@ -640,6 +645,8 @@ def optimize(
     max_power: Optional[float] = None,
     coulomb_torque: Optional[float] = None,
     coulomb_rate: Optional[float] = None,
+    latch_hold: Optional[float] = None,
+    declutch_time: Optional[float] = None,
     transient_periods: Optional[int] = None,
     window_periods: Optional[int] = None,
     max_iters: Optional[int] = None,
