@@ -72,6 +72,101 @@ fn the_linear_models_optimal_damping_and_every_evaluation() {
 }
 
 #[test]
+fn basin_weighted_on_the_linear_model_finds_the_optimal_damping() {
+    // The linear model has one attractor, whose basin is the whole box: basin-weighted
+    // is the mean power, with the same optimum c* = √(c_f² + (ω I_ζ)²).
+    let i_zeta = 1113.04 + 2525.21 + 0.625 + 120.0;
+    let c_star = 2000f64.hypot(TAU / 5.0 * i_zeta);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("evals.jsonl");
+    let v = optimize(&[
+        "--vary",
+        "c_pto:500:20000",
+        "--objective",
+        "basin-weighted",
+        "--basin-samples",
+        "4",
+        "--tolerance",
+        "1e-8",
+        "--evaluations",
+        s(&file),
+    ]);
+    let c = v["optimum"][0].as_f64().unwrap();
+    assert!((c / c_star - 1.0).abs() < 0.01, "{c} vs {c_star}");
+    assert_eq!(v["objective"], "basin-weighted");
+    assert_eq!(v["basin_samples"], 4);
+    for line in fs::read_to_string(&file).unwrap().lines() {
+        let e: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(e["attractors"].as_array().unwrap().len(), 1, "{e}");
+        assert_eq!(e["attractors"][0][0], 1.0);
+    }
+}
+
+/// At 0.3 Hz (8°, the full model) the start's evaluation is Σ fraction × power of the
+/// census `gyro-sim attractors` reports with the same settings, attractor for attractor.
+#[test]
+fn basin_weighted_at_0_3_hz_uses_the_census_fractions() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("evals.jsonl");
+    let common = [
+        "--period",
+        "3.3333333333333335",
+        "--pitch-deg",
+        "8",
+        "--transient-periods",
+        "40",
+        "--window-periods",
+        "24",
+    ];
+    let mut args = vec!["optimize"];
+    args.extend_from_slice(&common);
+    args.extend_from_slice(&[
+        "--vary",
+        "c_pto:3000:5000:4000",
+        "--objective",
+        "basin-weighted",
+        "--basin-samples",
+        "12",
+        "--max-iters",
+        "1",
+        "--evaluations",
+        s(&file),
+        "--json",
+    ]);
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let first: Value =
+        serde_json::from_str(fs::read_to_string(&file).unwrap().lines().next().unwrap()).unwrap();
+    assert_eq!(first["x"][0], 4000.0);
+    let mut census = vec!["attractors"];
+    census.extend_from_slice(&common);
+    census.extend_from_slice(&[
+        "--c-pto",
+        "4000",
+        "--samples",
+        "12",
+        "--lyapunov-periods",
+        "0",
+        "--json",
+    ]);
+    let c = run(&census);
+    assert_eq!(c.code, 0, "{}", c.stderr);
+    let c: Value = serde_json::from_str(c.stdout.trim()).unwrap();
+    let attractors = c["attractors"].as_array().unwrap();
+    let ours = first["attractors"].as_array().unwrap();
+    assert_eq!(ours.len(), attractors.len());
+    let mut weighted = 0.0;
+    for (a, b) in attractors.iter().zip(ours) {
+        assert_eq!(a["basin_fraction"], b[0]);
+        assert_eq!(a["mean_power_w"], b[1]);
+        weighted += a["basin_fraction"].as_f64().unwrap() * a["mean_power_w"].as_f64().unwrap();
+    }
+    let got = first["mean_power_w"].as_f64().unwrap();
+    assert!((got / weighted - 1.0).abs() < 1e-15, "{got} vs {weighted}");
+    eprintln!("0.3 Hz census at 4000: {ours:?}, weighted {got} W");
+}
+
+#[test]
 fn the_optimum_stays_within_the_bounds() {
     // The linear model's wave torque grows with the spin rate Ω: the best Ω of [50, 150]
     // is the upper bound, and the search never leaves the bounds to find it.
@@ -107,6 +202,28 @@ fn bad_flags_exit_2_naming_them() {
             &["--vary", "c_pto:0:5", "--k-pto", "3"],
             "--k-pto",
             "no --pto-law",
+        ),
+        (
+            &["--vary", "c_pto:0:5", "--basin-samples", "8"],
+            "--basin-samples",
+            "--objective mean-power",
+        ),
+        (
+            &[
+                "--vary",
+                "c_pto:0:5",
+                "--objective",
+                "basin-weighted",
+                "--basin-samples",
+                "0",
+            ],
+            "--basin-samples",
+            "0",
+        ),
+        (
+            &["--vary", "k_pto:0:5", "--objective", "basin-weighted"],
+            "--vary",
+            "k_pto",
         ),
     ];
     for (extra, flag, value) in cases {

@@ -27,14 +27,16 @@ use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
 use super::StudyError;
+use super::attractors::{AttractorOptions, attractors};
 use super::continuation::{
     Case as ContinuationCase, ContinuationSettings, Parameter, bounding_bifurcations,
 };
+use super::regime::RegimeOptions;
 use crate::equations::{Equations, Jacobian, ModelKind};
 use crate::excitation::Harmonic;
 use crate::integrate::NoObserver;
 use crate::pto::{Pto, PtoLaw};
-use crate::simulate::{self, Integrator, PowerMeter, RunConfig};
+use crate::simulate::{self, Integrator, OneCoordinate, PowerMeter, RunConfig};
 use model_spec::Spec;
 
 /// A design variable.
@@ -110,6 +112,16 @@ pub enum Objective {
         /// δ, N m s/rad.
         delta: f64,
     },
+    /// Σ fraction × mean power over the attractors of the attractor census
+    /// ([`attractors`](super::attractors::attractors)) at the point: the power to expect
+    /// when the gyro starts anywhere in the census's box of initial states, rather than
+    /// from rest (the damper law).
+    BasinWeighted {
+        /// The census's initial states.
+        samples: usize,
+        /// The seed of their quasi-random sequence.
+        seed: u64,
+    },
 }
 
 impl Objective {
@@ -118,6 +130,7 @@ impl Objective {
         match self {
             Objective::MeanPower => "mean-power",
             Objective::Margin { .. } => "margin",
+            Objective::BasinWeighted { .. } => "basin-weighted",
         }
     }
 }
@@ -184,6 +197,10 @@ pub struct Evaluation {
     /// With `margin`: that bifurcation's kind.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bifurcation: Option<&'static str>,
+    /// With `basin-weighted`: each attractor's `[basin fraction, mean power (W)]`, by
+    /// decreasing fraction (`mean_power_w` is then Σ fraction × power).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attractors: Option<Vec<[f64; 2]>>,
     /// Whether the search asked for a point outside the bounds (then penalised).
     pub clamped: bool,
     /// Why the run failed, if it did.
@@ -252,6 +269,77 @@ impl OptimizeCase {
         let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
             .map_err(|e| StudyError::Optimize(e.to_string()))?;
         self.window_power(&model, pto)
+    }
+
+    /// The objective's power at `x`: the window's mean power, or with `basin-weighted`
+    /// Σ fraction × power over the census's attractors (what the report's powers are).
+    ///
+    /// # Errors
+    /// As [`mean_power`](Self::mean_power) and [`basin_weighted`](Self::basin_weighted).
+    pub fn objective_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        match self.objective {
+            Objective::BasinWeighted { .. } => Ok(self.basin_weighted(bounds, x)?.0),
+            _ => self.mean_power(bounds, x),
+        }
+    }
+
+    /// The census at `x` (the damper at the point's c_PTO, the case's transient and
+    /// window, no Lyapunov exponent; with the full model each periodic orbit converged by
+    /// shooting, as `gyro-sim attractors`): Σ fraction × mean power, and each attractor's
+    /// `[fraction, power]`.
+    ///
+    /// # Errors
+    /// The model's, or a run of the census.
+    pub fn basin_weighted(
+        &self,
+        bounds: &[Bound],
+        x: &[f64],
+    ) -> Result<(f64, Vec<[f64; 2]>), StudyError> {
+        let (spec, pto) = self.at(bounds, x);
+        let spec = spec.as_ref().unwrap_or(&self.spec);
+        let model = Equations::new(spec, &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let jacobian = match self.kind {
+            ModelKind::Full => Some(
+                Jacobian::new(spec, &self.origin)
+                    .map_err(|e| StudyError::Optimize(e.to_string()))?,
+            ),
+            _ => None,
+        };
+        let opts = self.census_options();
+        basin_weighted_power(
+            &model,
+            jacobian.as_ref(),
+            &self.excitation,
+            pto.c_pto(0.0),
+            &opts,
+        )
+    }
+
+    /// The census's settings of the `basin-weighted` objective (the defaults of
+    /// [`AttractorOptions`] otherwise).
+    pub fn census_options(&self) -> AttractorOptions {
+        let (samples, seed) = match self.objective {
+            Objective::BasinWeighted { samples, seed } => (samples, seed),
+            _ => (AttractorOptions::default().samples, 0),
+        };
+        let (rtol, atol) = match self.integrator {
+            Integrator::Dop853(o) => (o.rtol, o.atol),
+            Integrator::Rk4 { .. } => (1e-9, 1e-9),
+        };
+        AttractorOptions {
+            samples,
+            seed,
+            regime: RegimeOptions {
+                transient_periods: self.transient_periods,
+                window_periods: self.window_periods,
+                lyapunov_periods: 0,
+                rtol,
+                atol,
+                y0: [0.0, 0.0],
+            },
+            ..AttractorOptions::default()
+        }
     }
 
     /// The nearest bifurcation within `2δ` of the orbit a run from rest reaches at `x`
@@ -336,6 +424,28 @@ impl OptimizeCase {
     }
 }
 
+/// The census of `model` at `c_pto` ([`attractors`]) and its basin-weighted power
+/// `Σ_a f_a P_a` over its attractors a (basin fraction f_a, mean power P_a of the
+/// attractor's window), with each attractor's `[f_a, P_a]`.
+///
+/// # Errors
+/// A run of the census.
+pub fn basin_weighted_power<R: OneCoordinate + ?Sized>(
+    model: &R,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    opts: &AttractorOptions,
+) -> Result<(f64, Vec<[f64; 2]>), StudyError> {
+    let census = attractors(model, jacobian, excitation, c_pto, opts, &())?;
+    let each: Vec<[f64; 2]> = census
+        .attractors
+        .iter()
+        .map(|a| [a.basin_fraction, a.mean_power_w])
+        .collect();
+    Ok((each.iter().map(|[f, p]| f * p).sum(), each))
+}
+
 /// The spinning body's index (the flywheel).
 fn flywheel(spec: &Spec) -> Option<usize> {
     spec.body.iter().position(|b| b.spin.is_some())
@@ -379,6 +489,7 @@ impl Problem<'_> {
             .map(|(b, &v)| b.value_at(v))
             .collect();
         // The window's power and the margin's continuation are independent: in parallel.
+        let mut basins = None;
         let result = match self.case.objective {
             Objective::MeanPower => self.case.mean_power(self.bounds, &x).map(|p| (p, None)),
             Objective::Margin { delta } => {
@@ -387,6 +498,12 @@ impl Problem<'_> {
                     || self.case.margin(self.bounds, &x, delta),
                 );
                 p.and_then(|p| Ok((p, Some(m?))))
+            }
+            Objective::BasinWeighted { .. } => {
+                self.case.basin_weighted(self.bounds, &x).map(|(p, each)| {
+                    basins = Some(each);
+                    (p, None)
+                })
             }
         };
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
@@ -402,6 +519,7 @@ impl Problem<'_> {
             mean_power_w: power,
             margin: nearest.map(|m| m.0),
             bifurcation: nearest.map(|m| m.1),
+            attractors: basins,
             clamped: outside > 0.0,
             error,
             cost: f64::NAN,
@@ -445,7 +563,7 @@ pub fn optimize(
         Some(s) => s.to_vec(),
         None => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
     };
-    let p0 = case.mean_power(bounds, &start)?;
+    let p0 = case.objective_power(bounds, &start)?;
     let log = std::sync::Mutex::new(Vec::new());
     let problem = Problem {
         case,
@@ -526,7 +644,7 @@ fn robustness(
             let at = |factor: f64| {
                 let mut x = optimum.to_vec();
                 x[i] *= factor;
-                (x[i], case.mean_power(bounds, &x).ok())
+                (x[i], case.objective_power(bounds, &x).ok())
             };
             let (lo, plo) = at(1.0 - step);
             let (hi, phi) = at(1.0 + step);

@@ -145,6 +145,8 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "vary": _BOUNDS,
         "objective": _CHOICE,
         "margin_delta": _NUM,
+        "basin_samples": _COUNT,
+        "basin_seed": _COUNT,
         "c_pto": _NUM,
         **_PTO_LAW,
         "transient_periods": _COUNT,
@@ -634,6 +636,8 @@ def optimize(
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
     objective: Optional[str] = None,
     margin_delta: Optional[float] = None,
+    basin_samples: Optional[int] = None,
+    basin_seed: Optional[int] = None,
     roll_deg: Optional[float] = None,
     pitch_deg: Optional[float] = None,
     yaw_deg: Optional[float] = None,
@@ -660,7 +664,8 @@ def optimize(
 
     ``vary``: ``{"c_pto": (0, 20000), "k_pto": (-1e4, 3e4, 0)}`` (bounds and an optional
     start), or the flag's texts ``["c_pto:0:20000"]``. Defaults (None):
-    ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``), the law of
+    ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``, or
+    ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``), the law of
     :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
     """
     given = dict(locals())

@@ -206,6 +206,8 @@ def optimize(
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
     objective: Optional[str] = None,
     margin_delta: Optional[float] = None,
+    basin_samples: Optional[int] = None,
+    basin_seed: Optional[int] = None,
     roll_deg: Optional[float] = None,
     pitch_deg: Optional[float] = None,
     yaw_deg: Optional[float] = None,

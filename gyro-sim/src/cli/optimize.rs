@@ -30,6 +30,9 @@ pub enum ObjectiveArg {
     /// The mean power, the orbit at least --margin-delta from the nearest bifurcation
     /// (continuation in c_PTO; the full model, the damper law).
     Margin,
+    /// Σ basin fraction × mean power over the attractors of the `attractors` census at
+    /// each point (--basin-samples initial states; the damper law).
+    BasinWeighted,
 }
 
 /// The flags of `gyro-sim optimize`.
@@ -55,6 +58,16 @@ pub struct OptimizeArgs {
     /// (`--objective margin`, where it is required).
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
     pub margin_delta: Option<Num>,
+
+    /// The census's initial states per evaluation (`--objective basin-weighted`; ≥ 1)
+    /// [default: 64, as `attractors --samples`].
+    #[arg(long, value_name = "N")]
+    pub basin_samples: Option<usize>,
+
+    /// The seed of the census's quasi-random initial states (`--objective basin-weighted`)
+    /// [default: 0, as `attractors --seed`].
+    #[arg(long, value_name = "N")]
+    pub basin_seed: Option<u64>,
 
     /// c_PTO where it is not varied, N m s/rad, ≥ 0 [default: the spec's pto.damping].
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
@@ -140,8 +153,23 @@ fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
     Ok((Bound { variable, lo, hi }, start))
 }
 
-/// The objective of the flags: `margin` needs its δ, the full model and no k_pto.
+/// The objective of the flags: `margin` needs its δ, the full model and no k_pto;
+/// `basin-weighted` no k_pto; each one's flags only with it.
 fn objective(args: &OptimizeArgs, bounds: &[Bound]) -> Result<Objective, CliError> {
+    if args.objective != ObjectiveArg::BasinWeighted {
+        for (flag, given) in [
+            ("--basin-samples", args.basin_samples.is_some()),
+            ("--basin-seed", args.basin_seed.is_some()),
+        ] {
+            if given {
+                return Err(CliError::flag(
+                    flag,
+                    "--objective basin-weighted",
+                    &format!("--objective {}", objective_name(args.objective)),
+                ));
+            }
+        }
+    }
     match args.objective {
         ObjectiveArg::MeanPower => match &args.margin_delta {
             Some(_) => Err(CliError::flag(
@@ -181,6 +209,42 @@ fn objective(args: &OptimizeArgs, bounds: &[Bound]) -> Result<Objective, CliErro
             }
             Ok(Objective::Margin { delta: n.value })
         }
+        ObjectiveArg::BasinWeighted => {
+            if args.margin_delta.is_some() {
+                return Err(CliError::flag(
+                    "--margin-delta",
+                    "--objective margin",
+                    "--objective basin-weighted",
+                ));
+            }
+            if bounds.iter().any(|b| b.variable == Variable::KPto) {
+                return Err(CliError::Usage(
+                    "--vary: expected no k_pto with --objective basin-weighted (the census \
+                     runs the damper), found k_pto"
+                        .to_owned(),
+                ));
+            }
+            let samples = args.basin_samples.unwrap_or(64);
+            if samples == 0 {
+                return Err(CliError::flag(
+                    "--basin-samples",
+                    "at least 1 initial state",
+                    "0",
+                ));
+            }
+            Ok(Objective::BasinWeighted {
+                samples,
+                seed: args.basin_seed.unwrap_or(0),
+            })
+        }
+    }
+}
+
+fn objective_name(o: ObjectiveArg) -> &'static str {
+    match o {
+        ObjectiveArg::MeanPower => "mean-power",
+        ObjectiveArg::Margin => "margin",
+        ObjectiveArg::BasinWeighted => "basin-weighted",
     }
 }
 
@@ -278,6 +342,13 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
             case.pto.control.name()
         )));
     }
+    if matches!(objective, Objective::BasinWeighted { .. }) && !case.pto.is_damper() {
+        return Err(CliError::Usage(format!(
+            "--objective basin-weighted: expected the damper law (the census runs the damper), \
+             found --pto-law {}",
+            case.pto.control.name()
+        )));
+    }
     if !case.has_flywheel()
         && let Some(b) = bounds
             .iter()
@@ -338,6 +409,9 @@ struct OptimizeJson<'a> {
     objective: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     margin_delta: Option<f64>,
+    /// The census's initial states per evaluation (with `basin-weighted`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    basin_samples: Option<usize>,
     /// The optimum's nearest bifurcation's distance in c_PTO (with `margin`).
     #[serde(skip_serializing_if = "Option::is_none")]
     margin: Option<f64>,
@@ -375,7 +449,11 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
         objective: p.case.objective.name(),
         margin_delta: match p.case.objective {
             Objective::Margin { delta } => Some(delta),
-            Objective::MeanPower => None,
+            _ => None,
+        },
+        basin_samples: match p.case.objective {
+            Objective::BasinWeighted { samples, .. } => Some(samples),
+            _ => None,
         },
         margin: r.margin,
         law: law_name(p),
@@ -472,6 +550,9 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
         ),
         (Objective::Margin { delta }, None) => {
             format!(", no bifurcation within 2δ = {}", sig(2.0 * delta, 4))
+        }
+        (Objective::BasinWeighted { samples, .. }, _) => {
+            format!(" (Σ basin fraction × power over the census of {samples} initial states)")
         }
         (Objective::MeanPower, _) => String::new(),
     };

@@ -169,3 +169,151 @@ fn the_margin_objective_keeps_the_optimum_delta_below_the_fold() {
     let plain = case.mean_power(&bounds, &[5861.0]).unwrap();
     assert!(r.mean_power_w < plain, "{} vs {plain}", r.mean_power_w);
 }
+
+/// A synthetic bistable gyro: `I ε̈ = g(ε) f(t) − (c_f + c) ε̇` with the gain
+/// `g = 1 + ½ tanh(ε / w)` (1.5 on the side ε > 0, 0.5 on the other, switching over
+/// w = 0.002 rad) and f the pitch acceleration of the forcing. Started with a small rate,
+/// the gyro stays on the side of its ε0 (its steady swing is a few hundredths of a
+/// radian), so the two attractors' basins are the halves ε0 > 0 and ε0 < 0 of the
+/// census's box, and the fractions are the shares of its initial states on each side.
+struct Bistable {
+    inertia: f64,
+    friction: f64,
+}
+
+const SIDE_WIDTH: f64 = 0.002;
+
+impl crate::model::EquationOfMotion for Bistable {
+    fn name(&self) -> &'static str {
+        "bistable"
+    }
+    fn eps_ddot(&self, eps: f64, eps_dot: f64, m: &crate::model::PlatformMotion, c: f64) -> f64 {
+        let gain = 1.0 + 0.5 * (eps / SIDE_WIDTH).tanh();
+        (gain * m.accel[1] - (self.friction + c) * eps_dot) / self.inertia
+    }
+}
+
+impl OneCoordinate for Bistable {
+    fn run_coordinate<E, O>(
+        &self,
+        excitation: &E,
+        cfg: &RunConfig,
+        observer: &mut O,
+    ) -> Result<crate::integrate::Outcome, crate::integrate::IntegrateError>
+    where
+        E: crate::excitation::Excitation + ?Sized,
+        O: crate::integrate::Observer,
+    {
+        simulate::run(self, excitation, cfg, observer)
+    }
+}
+
+/// `basin-weighted` at 0.3 Hz is Σ fraction × power with the census's fractions: on the
+/// synthetic bistable case the census finds the two attractors with the fractions of the
+/// initial states on each side (known from the states alone), each with the power of
+/// the linear steady state, `P = ½ c g² F² / ((c_f + c)² + (ωI)²)`, F = θ_a ω² the
+/// forcing's amplitude.
+#[test]
+fn basin_weighted_uses_the_census_fractions_on_a_bistable_case() {
+    let model = Bistable {
+        inertia: 1.0,
+        friction: 0.5,
+    };
+    let period = 1.0 / 0.3;
+    let pitch = 0.5f64.to_radians();
+    let excitation = Harmonic::new([0.0, pitch, 0.0], period).unwrap();
+    let opts = AttractorOptions {
+        samples: 40,
+        seed: 3,
+        eps0_range: (-3.0, 2.0),
+        eps_dot0_range: (-0.01, 0.01),
+        regime: RegimeOptions {
+            transient_periods: 40,
+            window_periods: 16,
+            lyapunov_periods: 0,
+            ..RegimeOptions::default()
+        },
+    };
+    let states = crate::studies::attractors::quasi_random_states(&opts);
+    // No start near the boundary: each side is its basin. (The steady swing of ε is
+    // g F/(ω |Z|) ≤ 0.010 rad, the drift of the transient ≤ (|ε̇0| + g F/|Z|)/(c_f + c)
+    // ≤ 0.020 rad: a start 0.06 rad from the boundary stays 0.03 rad = 15 w away.)
+    assert!(states.iter().all(|s| s[0].abs() > 0.06), "{states:?}");
+    let upper = states.iter().filter(|s| s[0] > 0.0).count() as f64 / states.len() as f64;
+    let c = 1.0;
+    let (weighted, each) = basin_weighted_power(&model, None, &excitation, c, &opts).unwrap();
+    let omega = TAU / period;
+    let force = pitch * omega * omega;
+    let power = |g: f64| {
+        0.5 * c * (g * force).powi(2)
+            / ((model.friction + c).powi(2) + (omega * model.inertia).powi(2))
+    };
+    eprintln!("upper fraction {upper}, census {each:?}, weighted {weighted} W");
+    assert_eq!(each.len(), 2, "{each:?}");
+    // By decreasing fraction; which side is larger follows from the states.
+    let (big, small) = if upper >= 0.5 { (1.5, 0.5) } else { (0.5, 1.5) };
+    let f_big = upper.max(1.0 - upper);
+    assert_eq!(each[0][0], f_big);
+    assert_eq!(each[1][0], 1.0 - f_big);
+    for (got, g) in [(each[0][1], big), (each[1][1], small)] {
+        assert!((got / power(g) - 1.0).abs() < 1e-6, "{got} vs {}", power(g));
+    }
+    let want = f_big * power(big) + (1.0 - f_big) * power(small);
+    assert!((weighted / want - 1.0).abs() < 1e-6, "{weighted} vs {want}");
+}
+
+/// On the linear model (one attractor: its basin is the whole box) `basin-weighted`
+/// is the mean power and finds the same analytical optimum c* = √(R² + X²) to 1 %, and
+/// the optimum's objective equals a census's Σ fraction × power at that point.
+#[test]
+fn basin_weighted_on_the_linear_model_finds_the_optimal_damping() {
+    let osc = Oscillator::of(&linear_model());
+    let omega = TAU / 5.0;
+    let c_star = osc.resistance.hypot(osc.reactance(omega));
+    let mut case = linear_case(Control::Damper);
+    case.objective = Objective::BasinWeighted {
+        samples: 6,
+        seed: 0,
+    };
+    let bounds = [Bound {
+        variable: Variable::CPto,
+        lo: 500.0,
+        hi: 20000.0,
+    }];
+    let options = OptimizeOptions {
+        tolerance: 1e-8,
+        ..OptimizeOptions::default()
+    };
+    let r = optimize(&case, &bounds, None, &options).unwrap();
+    let c = r.optimum[0];
+    eprintln!(
+        "basin-weighted: c* = {c_star}, found {c} ({:+e}), {} W, {} evaluations",
+        c / c_star - 1.0,
+        r.mean_power_w,
+        r.evaluations.len()
+    );
+    assert!((c / c_star - 1.0).abs() < 0.01, "{c} vs {c_star}");
+    let best = r
+        .evaluations
+        .iter()
+        .find(|e| e.x == r.optimum)
+        .expect("the optimum is an evaluation");
+    let basins = best.attractors.as_ref().unwrap();
+    assert_eq!(basins.len(), 1, "{basins:?}");
+    assert_eq!(basins[0][0], 1.0);
+    let census = crate::studies::attractors::attractors(
+        &linear_model(),
+        None,
+        &case.excitation,
+        c,
+        &case.census_options(),
+        &(),
+    )
+    .unwrap();
+    let direct: f64 = census
+        .attractors
+        .iter()
+        .map(|a| a.basin_fraction * a.mean_power_w)
+        .sum();
+    assert_eq!(r.mean_power_w, direct);
+}
