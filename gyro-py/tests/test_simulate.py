@@ -43,6 +43,10 @@ CASES = [
         dict(period=5, c_pto=20000, duration=30, pto_law="declutching", declutch_time=0.5),
         ["--period", "5", "--c-pto", "20000", "--duration", "30", "--pto-law", "declutching", "--declutch-time", "0.5"],
     ),
+    (
+        dict(period=5, c_pto=3000, duration=60, pto_law="mppt", mppt_window=10, mppt_step=100),
+        ["--period", "5", "--c-pto", "3000", "--duration", "60", "--pto-law", "mppt", "--mppt-window", "10", "--mppt-step", "100"],
+    ),
 ]
 
 

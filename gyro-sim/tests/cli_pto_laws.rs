@@ -40,6 +40,14 @@ fn every_law_reports_its_metrics_with_both_integrators() {
         ],
         &["--pto-law", "latching", "--latch-hold", "0.3"],
         &["--pto-law", "declutching", "--declutch-time", "0.5"],
+        &[
+            "--pto-law",
+            "mppt",
+            "--mppt-window",
+            "10",
+            "--mppt-step",
+            "200",
+        ],
     ];
     for law in laws {
         for integrator in [
@@ -89,6 +97,76 @@ fn every_law_reports_its_metrics_with_both_integrators() {
             }
         }
     }
+}
+
+/// MPPT through the command: on the linear model (8°, T = 5 s) from c_PTO = 3000 with
+/// 10 s windows and 100 N m s/rad steps, the last window's c_PTO (the summary's
+/// `c_pto[1]`) is within 3 steps of c* = √(c_f² + (ω I_ζ)²) (Table 1's I_ζ, c_f = 2000),
+/// and the CSV's c_pto column is each window's, changing by one step at window ends.
+#[test]
+fn mppt_tracks_the_linear_models_optimal_damping() {
+    let i_zeta = 1113.04 + 2525.21 + 0.625 + 120.0;
+    let c_star = 2000f64.hypot(std::f64::consts::TAU / 5.0 * i_zeta);
+    let o = run(&[
+        "simulate",
+        "--model",
+        "linear",
+        "--period",
+        "5",
+        "--c-pto",
+        "3000",
+        "--pto-law",
+        "mppt",
+        "--mppt-window",
+        "10",
+        "--mppt-step",
+        "100",
+        "--duration",
+        "600",
+        "--dt-out",
+        "0.5",
+        "--out",
+        "-",
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let cs: Vec<f64> = o
+        .stdout
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| l.split(',').nth(7).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(cs[0], 3000.0);
+    for w in cs.windows(2) {
+        assert!(
+            w[0] == w[1] || ((w[1] - w[0]).abs() - 100.0).abs() < 1e-9,
+            "{w:?}"
+        );
+    }
+    let o = run(&[
+        "simulate",
+        "--model",
+        "linear",
+        "--period",
+        "5",
+        "--c-pto",
+        "3000",
+        "--pto-law",
+        "mppt",
+        "--mppt-window",
+        "10",
+        "--mppt-step",
+        "100",
+        "--duration",
+        "600",
+        "--json",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let last = v["c_pto"][1].as_f64().unwrap();
+    assert_eq!(v["c_pto"][0], 3000.0);
+    assert!((last - c_star).abs() <= 300.0, "{last} vs {c_star}");
+    assert_eq!(v["pto_metrics"]["law"], "mppt");
 }
 
 /// The CSV of a switching law: latched rows hold ε with ε̇ = 0 exactly; declutched rows

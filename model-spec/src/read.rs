@@ -57,6 +57,8 @@ const PTO: &[&str] = &[
     "coulomb_rate",
     "latch_hold",
     "declutch_time",
+    "mppt_window",
+    "mppt_step",
 ];
 /// `[joint.pto]`: the torque law and its parameters.
 const PTO_LAW: &[&str] = &[
@@ -68,6 +70,8 @@ const PTO_LAW: &[&str] = &[
     "coulomb_rate",
     "latch_hold",
     "declutch_time",
+    "mppt_window",
+    "mppt_step",
 ];
 const BODY: &[&str] = &["name", "frame", "mass", "inertia", "offset", "spin"];
 const SPIN: &[&str] = &["axis", "rate"];
@@ -344,6 +348,8 @@ impl<'s> Reader<'s> {
             coulomb_rate: number("coulomb_rate"),
             latch_hold: number("latch_hold"),
             declutch_time: number("declutch_time"),
+            mppt_window: number("mppt_window"),
+            mppt_step: number("mppt_step"),
         }
     }
 

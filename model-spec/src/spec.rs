@@ -185,6 +185,8 @@ pub enum PtoLawKind {
     Latching,
     /// The damper, disengaged for `declutch_time` s after every stop of the precession.
     Declutching,
+    /// Perturb-and-observe MPPT: c_PTO moved by `mppt_step` after every `mppt_window` s.
+    Mppt,
 }
 
 impl PtoLawKind {
@@ -197,9 +199,10 @@ impl PtoLawKind {
         "coulomb",
         "latching",
         "declutching",
+        "mppt",
     ];
     /// Every law, in the order of [`NAMES`](Self::NAMES).
-    pub const ALL: [PtoLawKind; 7] = [
+    pub const ALL: [PtoLawKind; 8] = [
         PtoLawKind::Damper,
         PtoLawKind::SpringDamper,
         PtoLawKind::Saturated,
@@ -207,6 +210,7 @@ impl PtoLawKind {
         PtoLawKind::Coulomb,
         PtoLawKind::Latching,
         PtoLawKind::Declutching,
+        PtoLawKind::Mppt,
     ];
 
     /// The law's name in a spec.
@@ -224,6 +228,7 @@ impl PtoLawKind {
             PtoLawKind::Coulomb => (&["coulomb_torque"], &["coulomb_torque", "coulomb_rate"]),
             PtoLawKind::Latching => (&["latch_hold"], &["latch_hold"]),
             PtoLawKind::Declutching => (&["declutch_time"], &["declutch_time"]),
+            PtoLawKind::Mppt => (&["mppt_window", "mppt_step"], &["mppt_window", "mppt_step"]),
         }
     }
 }
@@ -256,11 +261,17 @@ pub struct PtoControl {
     /// T_D, the declutching time, s, > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub declutch_time: Option<f64>,
+    /// T_w, the MPPT window, s, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mppt_window: Option<f64>,
+    /// Δc, the MPPT step of c_PTO, N m s/rad, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mppt_step: Option<f64>,
 }
 
 impl PtoControl {
     /// Each parameter field's name and value.
-    pub fn parameters(&self) -> [(&'static str, Option<f64>); 7] {
+    pub fn parameters(&self) -> [(&'static str, Option<f64>); 9] {
         [
             ("stiffness", self.stiffness),
             ("max_torque", self.max_torque),
@@ -269,6 +280,8 @@ impl PtoControl {
             ("coulomb_rate", self.coulomb_rate),
             ("latch_hold", self.latch_hold),
             ("declutch_time", self.declutch_time),
+            ("mppt_window", self.mppt_window),
+            ("mppt_step", self.mppt_step),
         ]
     }
 }

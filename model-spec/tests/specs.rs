@@ -263,6 +263,8 @@ fn specs_round_trip_through_to_toml_string() {
         coulomb_rate: None,
         latch_hold: None,
         declutch_time: None,
+        mppt_window: None,
+        mppt_step: None,
     });
     reactive.validate().unwrap();
     specs.push(reactive);

@@ -72,6 +72,16 @@ pub enum Control {
         /// Whether the PTO is disengaged now.
         declutched: bool,
     },
+    /// Perturb-and-observe maximum power point tracking: the damper, its c_PTO held over
+    /// windows of `window` seconds and moved by `step` after each, in the direction that
+    /// raised the window's mean power (reversed when it fell). The run's c_PTO starts at
+    /// the damping schedule's value at the start ([`crate::simulate::run_switched`]).
+    Mppt {
+        /// T_w, the window, s (> 0).
+        window: f64,
+        /// Δc, the step of c_PTO, N m s/rad (> 0).
+        step: f64,
+    },
 }
 
 /// The smoothing rate ω_C of the Coulomb law when none is given, rad/s: a thousandth of
@@ -110,6 +120,10 @@ impl Control {
                 duration: c.declutch_time.unwrap_or(f64::INFINITY),
                 declutched: false,
             },
+            K::Mppt => Control::Mppt {
+                window: c.mppt_window.unwrap_or(f64::INFINITY),
+                step: c.mppt_step.unwrap_or(0.0),
+            },
         }
     }
 
@@ -123,6 +137,7 @@ impl Control {
             Control::Coulomb { .. } => "coulomb",
             Control::Latching { .. } => "latching",
             Control::Declutching { .. } => "declutching",
+            Control::Mppt { .. } => "mppt",
         }
     }
 
@@ -141,7 +156,8 @@ impl Control {
             Control::Damper
             | Control::Coulomb { .. }
             | Control::Latching { .. }
-            | Control::Declutching { .. } => 0.0,
+            | Control::Declutching { .. }
+            | Control::Mppt { .. } => 0.0,
         }
     }
 
@@ -163,7 +179,8 @@ impl Control {
             }
             c @ (Control::Coulomb { .. }
             | Control::Latching { .. }
-            | Control::Declutching { .. }) => c,
+            | Control::Declutching { .. }
+            | Control::Mppt { .. }) => c,
         }
     }
 }
@@ -230,8 +247,9 @@ impl Pto {
             Control::Coulomb { torque, rate_scale } => {
                 -c * eps_dot - torque * (eps_dot / rate_scale).tanh()
             }
-            // Latched, ε̇ = 0: the generator's torque is zero (the brake holds).
-            Control::Latching { .. } => -c * eps_dot,
+            // Latched, ε̇ = 0: the generator's torque is zero (the brake holds). MPPT: the
+            // damper at the window's c_PTO.
+            Control::Latching { .. } | Control::Mppt { .. } => -c * eps_dot,
             Control::Declutching { declutched, .. } => {
                 if declutched {
                     0.0
@@ -431,6 +449,8 @@ mod tests {
             coulomb_rate: None,
             latch_hold: None,
             declutch_time: None,
+            mppt_window: None,
+            mppt_step: None,
         };
         assert_eq!(
             Control::from_spec(Some(&spec)),

@@ -201,6 +201,13 @@ fn laws() -> Vec<Pto> {
                 declutched: false,
             },
         ),
+        Pto::new(
+            c,
+            Control::Mppt {
+                window: 10.0,
+                step: 200.0,
+            },
+        ),
     ]
 }
 
@@ -241,7 +248,8 @@ fn every_law_runs_with_both_integrators_and_agrees() {
             Control::Damper
             | Control::Coulomb { .. }
             | Control::Latching { .. }
-            | Control::Declutching { .. } => {
+            | Control::Declutching { .. }
+            | Control::Mppt { .. } => {
                 assert_eq!(m_dop.reactive_fraction, 0.0, "{name}")
             }
             Control::SpringDamper { .. } => assert!(m_dop.reactive_fraction > 0.0),

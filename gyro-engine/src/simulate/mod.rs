@@ -61,7 +61,7 @@ pub mod tree;
 
 pub use coordinate::{DynCoordinate, OneCoordinate, StudyModel, TreeCoordinate};
 pub use switched::{
-    FollowsPto, Ignoring, PtoCell, Switch, SwitchKind, SwitchedOutcome, run_switched,
+    FollowsPto, Ignoring, MpptWindow, PtoCell, Switch, SwitchKind, SwitchedOutcome, run_switched,
 };
 
 #[cfg(test)]

@@ -133,6 +133,17 @@ pub struct Switch {
     pub kind: SwitchKind,
 }
 
+/// One window of the MPPT law: its c_PTO and the mean power it measured.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct MpptWindow {
+    /// The window's start, s.
+    pub t: f64,
+    /// Its c_PTO, N m s/rad.
+    pub c_pto: f64,
+    /// Its mean absorbed power, W.
+    pub mean_power_w: f64,
+}
+
 /// Where a switched run ended, and its switches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SwitchedOutcome {
@@ -140,6 +151,8 @@ pub struct SwitchedOutcome {
     pub outcome: Outcome,
     /// Every switch, in time order.
     pub switches: Vec<Switch>,
+    /// The MPPT law's windows, in time order (empty for the other laws).
+    pub windows: Vec<MpptWindow>,
 }
 
 /// The mode law of `control` with its mode set: free (false) or held (true).
@@ -197,6 +210,9 @@ where
     };
     let control = cfg.pto.control;
     observer.begin(cfg.t0, &cfg.y0, cfg.t_end);
+    if let Control::Mppt { window, step } = control {
+        return chain.mppt(model, excitation, cfg, window, step, observer);
+    }
     let mut held = false;
     let mut stopped = false;
     while chain.t < chain.t_end && !stopped {
@@ -243,6 +259,7 @@ where
             stats: chain.stats,
         },
         switches: chain.switches,
+        windows: Vec::new(),
     })
 }
 
@@ -258,6 +275,68 @@ struct Chain {
 }
 
 impl Chain {
+    /// The MPPT law's run: windows of `window` s at constant c_PTO, each followed by the
+    /// perturb-and-observe update `c ← max(0, c + d Δc)`, the direction d (+1 at the
+    /// start) reversed whenever a window's mean power falls below the previous one's.
+    fn mppt<M, E, O>(
+        mut self,
+        model: &M,
+        excitation: &E,
+        cfg: &RunConfig,
+        window: f64,
+        step: f64,
+        observer: &mut O,
+    ) -> Result<SwitchedOutcome, IntegrateError>
+    where
+        M: EquationOfMotion + ?Sized,
+        E: Excitation + ?Sized,
+        O: Observer + FollowsPto,
+    {
+        let mut c = cfg.pto.c_pto(cfg.t0);
+        let mut direction = 1.0;
+        let mut previous: Option<f64> = None;
+        let mut windows = Vec::new();
+        let mut stopped = false;
+        while self.t < self.t_end && !stopped {
+            let damping = crate::pto::PtoLaw::Constant(c);
+            observer.set_pto(Pto::new(damping, cfg.pto.control));
+            // The equations take the window's c_PTO straight (the damper, bit for bit).
+            let mut rhs = Rhs {
+                model,
+                excitation,
+                pto: Pto::from(damping),
+            };
+            let mut meter = PowerMeter::new(damping);
+            let t_start = self.t;
+            let until = (self.t + window).min(self.t_end);
+            stopped = self.segment(&mut rhs, until, &mut (&mut *observer, &mut meter))?;
+            let p = meter.mean_w();
+            windows.push(MpptWindow {
+                t: t_start,
+                c_pto: c,
+                mean_power_w: p,
+            });
+            if previous.is_some_and(|q| p < q) {
+                direction = -direction;
+            }
+            previous = Some(p);
+            if self.t < self.t_end {
+                c = (c + direction * step).max(0.0);
+            }
+        }
+        Ok(SwitchedOutcome {
+            outcome: Outcome {
+                t: self.t,
+                y: self.y,
+                stopped_early: stopped,
+                h_next: self.h_next,
+                stats: self.stats,
+            },
+            switches: Vec::new(),
+            windows,
+        })
+    }
+
     /// The integrator for the next segment: DOP853 starts with the step size it last
     /// proposed.
     fn solver(&self) -> Integrator {

@@ -70,6 +70,8 @@ _PTO_LAW = {
     "coulomb_rate": _NUM,
     "latch_hold": _NUM,
     "declutch_time": _NUM,
+    "mppt_window": _NUM,
+    "mppt_step": _NUM,
 }
 # A hull's waves in metres (`--heading` apart: heading_sweep has `headings`).
 _SEA = {
@@ -483,6 +485,8 @@ def simulate(
     coulomb_rate: Optional[float] = None,
     latch_hold: Optional[float] = None,
     declutch_time: Optional[float] = None,
+    mppt_window: Optional[float] = None,
+    mppt_step: Optional[float] = None,
     duration: Optional[float] = None,
     dt_out: Optional[float] = None,
     eps0: Optional[float] = None,
@@ -515,8 +519,8 @@ def simulate(
     damping (or ``c_pto_ramp=(C0, C1)``), ``pto_law`` the spec's law or ``"damper"``
     (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
     with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``,
-    ``"latching"`` with ``latch_hold``, ``"declutching"`` with ``declutch_time``:
-    docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
+    ``"latching"`` with ``latch_hold``, ``"declutching"`` with ``declutch_time``,
+    ``"mppt"`` with ``mppt_window`` and ``mppt_step``: docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
     ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``),
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
     of several coordinates (§3.5): ``coordinate`` (default the first joint), ``q0``
@@ -651,6 +655,8 @@ def optimize(
     coulomb_rate: Optional[float] = None,
     latch_hold: Optional[float] = None,
     declutch_time: Optional[float] = None,
+    mppt_window: Optional[float] = None,
+    mppt_step: Optional[float] = None,
     transient_periods: Optional[int] = None,
     window_periods: Optional[int] = None,
     max_iters: Optional[int] = None,

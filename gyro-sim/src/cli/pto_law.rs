@@ -24,6 +24,8 @@ pub enum LawArg {
     Latching,
     /// The damper, disengaged for --declutch-time s after every stop of the precession.
     Declutching,
+    /// Perturb-and-observe MPPT: c_PTO moved by --mppt-step after every --mppt-window s.
+    Mppt,
 }
 
 /// The PTO's torque law.
@@ -61,6 +63,15 @@ pub struct PtoLawArgs {
     /// Time T_D of `declutching`: how long the PTO stays disengaged after each stop, s, > 0.
     #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
     pub declutch_time: Option<Num>,
+
+    /// Window T_w of `mppt`: how long each c_PTO is held and its mean power measured, s,
+    /// > 0 (whole forcing periods measure best).
+    #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
+    pub mppt_window: Option<Num>,
+
+    /// Step Δc of `mppt`: the change of c_PTO after each window, N m s/rad, > 0.
+    #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
+    pub mppt_step: Option<Num>,
 }
 
 /// A checked torque-law choice, before the spec is known.
@@ -93,7 +104,7 @@ impl PtoLawArgs {
             .find_map(|(flag, n)| n.map(|_| flag))
     }
 
-    fn parameters(&self) -> [(&'static str, Option<&Num>); 7] {
+    fn parameters(&self) -> [(&'static str, Option<&Num>); 9] {
         [
             ("--k-pto", self.k_pto.as_ref()),
             ("--max-torque", self.max_torque.as_ref()),
@@ -102,6 +113,8 @@ impl PtoLawArgs {
             ("--coulomb-rate", self.coulomb_rate.as_ref()),
             ("--latch-hold", self.latch_hold.as_ref()),
             ("--declutch-time", self.declutch_time.as_ref()),
+            ("--mppt-window", self.mppt_window.as_ref()),
+            ("--mppt-step", self.mppt_step.as_ref()),
         ]
     }
 
@@ -126,6 +139,7 @@ impl PtoLawArgs {
             LawArg::Coulomb => &["--coulomb-torque", "--coulomb-rate"],
             LawArg::Latching => &["--latch-hold"],
             LawArg::Declutching => &["--declutch-time"],
+            LawArg::Mppt => &["--mppt-window", "--mppt-step"],
         };
         let name = Control::from(law).name();
         for (flag, n) in self.parameters() {
@@ -184,6 +198,14 @@ impl PtoLawArgs {
                 })?,
                 declutched: false,
             },
+            LawArg::Mppt => Control::Mppt {
+                window: required("--mppt-window", name, self.mppt_window.as_ref(), |n| {
+                    positive("--mppt-window", n, "a window > 0 (s)")
+                })?,
+                step: required("--mppt-step", name, self.mppt_step.as_ref(), |n| {
+                    positive("--mppt-step", n, "a step > 0 (N m s/rad)")
+                })?,
+            },
         };
         Ok(ControlChoice::Given(control))
     }
@@ -214,6 +236,10 @@ impl From<LawArg> for Control {
             LawArg::Declutching => Control::Declutching {
                 duration: 1.0,
                 declutched: false,
+            },
+            LawArg::Mppt => Control::Mppt {
+                window: 1.0,
+                step: 1.0,
             },
         }
     }
@@ -341,6 +367,22 @@ mod tests {
             ..PtoLawArgs::default()
         });
         assert!(e.contains("--latch-hold with --pto-law declutching"), "{e}");
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Mppt),
+            mppt_window: n("10"),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(
+            e,
+            "--mppt-step: expected a value with --pto-law mppt, found none"
+        );
+        let e = err(PtoLawArgs {
+            pto_law: Some(LawArg::Mppt),
+            mppt_window: n("-1"),
+            mppt_step: n("100"),
+            ..PtoLawArgs::default()
+        });
+        assert_eq!(e, "--mppt-window: expected a window > 0 (s), found -1");
     }
 
     #[test]

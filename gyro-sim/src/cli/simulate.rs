@@ -407,6 +407,8 @@ struct Report {
     max_w: f64,
     energy_j: f64,
     metrics: PtoMetrics,
+    /// The MPPT law's c_PTO of its last window.
+    final_c_pto: Option<f64>,
     rows: u64,
     /// Whether the CSV went to a regular file (renamed into place): then it gets its
     /// provenance beside it.
@@ -460,9 +462,13 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
     progress.finish();
     let switched = result.map_err(run_failed)?;
     let switches = switched.switches.len() as u64;
+    let final_c_pto = switched.windows.last().map(|w| w.c_pto);
     let end = switched.outcome;
     let mut metrics = metrics.metrics();
-    if pto.control.is_switching() {
+    if matches!(
+        pto.control,
+        Control::Latching { .. } | Control::Declutching { .. }
+    ) {
         metrics.switches = Some(switches);
     }
     let (rows, csv_renamed, stdout_closed, columns) =
@@ -480,6 +486,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         max_w: meter.max_w(),
         energy_j: meter.energy_j(),
         metrics,
+        final_c_pto,
         rows,
         csv_renamed,
         wall_time_s: started.elapsed().as_secs_f64(),
@@ -544,6 +551,9 @@ fn pto_text(pto: &Pto, c_f: f64) -> String {
         Control::Declutching { duration, .. } => {
             format!("declutching, {damping}, T_D = {duration} s")
         }
+        Control::Mppt { window, step } => format!(
+            "mppt (perturb and observe) from {damping}, window {window} s, step {step} N m s/rad"
+        ),
     }
 }
 
@@ -592,7 +602,10 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
         spec: plan.spec_origin.clone(),
         integrator: plan.run.integrator.name(),
         excitation: plan.excitation.clone(),
-        c_pto: [pto.c_pto(plan.run.t0), pto.c_pto(plan.run.t_end)],
+        c_pto: [
+            pto.c_pto(plan.run.t0),
+            r.final_c_pto.unwrap_or(pto.c_pto(plan.run.t_end)),
+        ],
         duration_s: plan.run.duration(),
         dt_out_s: plan.dt_out,
         mean_power_w: r.mean_w,

@@ -379,3 +379,57 @@ fn the_chain_looks_like_one_run() {
     assert!(one.switches.is_empty());
     assert_eq!(one.outcome.y, plain.y);
 }
+
+/// Claim: on the linear model under pitch, `I ε̈ + (R + c) ε̇ + s ε = F cos ωt`, the
+/// steady power `½ c |F|² / ((R + c)² + X²)` is largest at c* = √(R² + X²) (the
+/// optimiser's test); perturb-and-observe with a fixed step Δc climbs to it and then
+/// cycles among the grid values next to it. Ours: from c = 3000 with Δc = 100 and windows
+/// of two forcing periods, the last 30 windows' c_PTO all lie within 3 Δc of c* and their
+/// mean within Δc, with DOP853 and RK4.
+#[test]
+fn mppt_on_the_linear_model_converges_near_the_optimal_damping() {
+    use crate::pto::law_tests::{Oscillator, linear_model};
+    use std::f64::consts::TAU;
+    let model = linear_model();
+    let osc = Oscillator::of(&model);
+    let period = 5.0;
+    let c_star = osc.resistance.hypot(osc.reactance(TAU / period));
+    let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], period).unwrap();
+    let step = 100.0;
+    let window = 2.0 * period;
+    let control = Control::Mppt { window, step };
+    for integrator in [
+        Integrator::dop853(1e-9, 1e-9),
+        Integrator::Rk4 { step: 1e-3 },
+    ] {
+        let cfg = RunConfig::new(80.0 * window, Pto::new(PtoLaw::Constant(3000.0), control))
+            .with_integrator(integrator);
+        let mut meter = PowerMeter::new(cfg.pto);
+        let mut steps = Steps::default();
+        let out = run_switched(&model, &waves, &cfg, &mut (&mut meter, &mut steps)).unwrap();
+        let w = &out.windows;
+        assert_eq!(w.len(), 80);
+        // Each window starts where the last ended, a step of c_PTO apart.
+        for pair in w.windows(2) {
+            assert!((pair[1].t - pair[0].t - window).abs() < 1e-9);
+            assert!(((pair[1].c_pto - pair[0].c_pto).abs() - step).abs() < 1e-9);
+        }
+        let tail = &w[50..];
+        let mean = tail.iter().map(|x| x.c_pto).sum::<f64>() / tail.len() as f64;
+        let worst = tail
+            .iter()
+            .map(|x| (x.c_pto - c_star).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{}: c* = {c_star:.2}, last 30 windows' mean c {mean:.2} ({:+.2e}), worst |c − c*| {worst:.1}, last {:?}",
+            integrator.name(),
+            mean / c_star - 1.0,
+            w.last().unwrap()
+        );
+        assert!(worst <= 3.0 * step, "{worst}");
+        assert!((mean - c_star).abs() < step, "{mean} vs {c_star}");
+        // The observers saw the run as one: the meter over all windows.
+        assert!(meter.mean_w() > 0.0);
+        assert_eq!(steps.spans.last().unwrap().1, cfg.t_end);
+    }
+}
