@@ -29,6 +29,7 @@ fn margin(c: &mut Criterion) {
         window_periods: 24,
         integrator: Integrator::default(),
         objective: Objective::Margin { delta: 100.0 },
+        sea: Vec::new(),
     };
     let bounds = [
         Bound {

@@ -34,7 +34,7 @@ pub use heading::{
 };
 pub use optimize::{
     Bound, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness,
-    Variable, optimize,
+    SeaState, Variable, optimize,
 };
 pub use power_map::{
     PowerMapOptions, PowerPoint, hull_power_map, hull_power_point, power_map, power_point,

@@ -35,7 +35,7 @@ use super::regime::RegimeOptions;
 use crate::equations::{Equations, Jacobian, ModelKind};
 use crate::excitation::Harmonic;
 use crate::integrate::NoObserver;
-use crate::pto::{Pto, PtoLaw};
+use crate::pto::{Control, Pto, PtoLaw};
 use crate::simulate::{self, Integrator, OneCoordinate, PowerMeter, RunConfig};
 use model_spec::Spec;
 
@@ -51,18 +51,31 @@ pub enum Variable {
     SpinRate,
     /// A factor on the flywheel's three principal inertias (1 = the spec's).
     InertiaScale,
+    /// The latching law's hold time T_L, s.
+    LatchHold,
+    /// The declutching law's time T_D, s.
+    DeclutchTime,
 }
 
 impl Variable {
     /// Every variable, in the order of [`NAMES`](Self::NAMES).
-    pub const ALL: [Variable; 4] = [
+    pub const ALL: [Variable; 6] = [
         Variable::CPto,
         Variable::KPto,
         Variable::SpinRate,
         Variable::InertiaScale,
+        Variable::LatchHold,
+        Variable::DeclutchTime,
     ];
     /// The names `--vary` takes.
-    pub const NAMES: [&'static str; 4] = ["c_pto", "k_pto", "spin_rate", "inertia_scale"];
+    pub const NAMES: [&'static str; 6] = [
+        "c_pto",
+        "k_pto",
+        "spin_rate",
+        "inertia_scale",
+        "latch_hold",
+        "declutch_time",
+    ];
 
     /// The variable's name.
     pub fn name(self) -> &'static str {
@@ -145,8 +158,12 @@ pub struct OptimizeCase {
     pub origin: String,
     /// Which model.
     pub kind: ModelKind,
-    /// The platform motion.
+    /// The platform motion (with a `sea`, its first case: what `margin` and
+    /// `basin-weighted` would follow, which refuse a sea).
     pub excitation: Harmonic,
+    /// A sea of weighted harmonic cases (a case list or a scatter diagram); empty for the
+    /// one case `excitation`. The objective is then `Σ p_i P_i / Σ p_i`.
+    pub sea: Vec<SeaState>,
     /// The PTO at the start: its law, and c_PTO and k_PTO where they are not varied.
     pub pto: Pto,
     /// Forcing periods from rest discarded.
@@ -157,6 +174,15 @@ pub struct OptimizeCase {
     pub integrator: Integrator,
     /// What is maximised.
     pub objective: Objective,
+}
+
+/// One harmonic case of a sea and its probability (its weight).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeaState {
+    /// The platform motion.
+    pub excitation: Harmonic,
+    /// p_i ≥ 0 (the sea's weights need not sum to 1: they are normalised).
+    pub probability: f64,
 }
 
 /// The search's settings.
@@ -268,7 +294,29 @@ impl OptimizeCase {
         let (spec, pto) = self.at(bounds, x);
         let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
             .map_err(|e| StudyError::Optimize(e.to_string()))?;
-        self.window_power(&model, pto)
+        if self.sea.is_empty() {
+            return self.window_power(&model, pto, &self.excitation);
+        }
+        self.sea_power(&model, pto)
+    }
+
+    /// The probability-weighted mean power over the sea, `Σ p_i P_i / Σ p_i`, the cases
+    /// run in parallel.
+    fn sea_power(&self, model: &Equations, pto: Pto) -> Result<f64, StudyError> {
+        use rayon::prelude::*;
+        let powers: Vec<f64> = self
+            .sea
+            .par_iter()
+            .map(|c| self.window_power(model, pto, &c.excitation))
+            .collect::<Result<_, _>>()?;
+        let total: f64 = self.sea.iter().map(|c| c.probability).sum();
+        let weighted: f64 = self
+            .sea
+            .iter()
+            .zip(&powers)
+            .map(|(c, p)| c.probability * p)
+            .sum();
+        Ok(weighted / total)
     }
 
     /// The objective's power at `x`: the window's mean power, or with `basin-weighted`
@@ -383,6 +431,9 @@ impl OptimizeCase {
             match b.variable {
                 Variable::CPto => pto.damping = PtoLaw::Constant(v),
                 Variable::KPto => pto.control = pto.control.with_stiffness(v),
+                Variable::LatchHold | Variable::DeclutchTime => {
+                    pto.control = with_hold(pto.control, b.variable, v);
+                }
                 Variable::SpinRate | Variable::InertiaScale => {
                     let s = spec.get_or_insert_with(|| self.spec.clone());
                     apply(s, b.variable, v);
@@ -392,15 +443,20 @@ impl OptimizeCase {
         (spec, pto)
     }
 
-    /// The window's mean power of `model` with `pto`, from rest.
-    fn window_power(&self, model: &Equations, pto: Pto) -> Result<f64, StudyError> {
-        let period = self.excitation.period();
+    /// The window's mean power of `model` with `pto` under `excitation`, from rest.
+    fn window_power(
+        &self,
+        model: &Equations,
+        pto: Pto,
+        excitation: &Harmonic,
+    ) -> Result<f64, StudyError> {
+        let period = excitation.period();
         let settle = self.transient_periods as f64 * period;
         let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
         // Every law through the switched driver (one segment unless the law switches; a
         // switching law's window starts in its free mode).
         let y = if settle > 0.0 {
-            simulate::run_switched(model, &self.excitation, &cfg, &mut NoObserver)?
+            simulate::run_switched(model, excitation, &cfg, &mut NoObserver)?
                 .outcome
                 .y
         } else {
@@ -413,7 +469,7 @@ impl OptimizeCase {
             ..cfg
         };
         let mut meter = PowerMeter::new(pto);
-        simulate::run_switched(model, &self.excitation, &window, &mut meter)?;
+        simulate::run_switched(model, excitation, &window, &mut meter)?;
         Ok(meter.mean_w())
     }
 
@@ -465,7 +521,25 @@ fn apply(spec: &mut Spec, variable: Variable, value: f64) {
             }
         }
         Variable::InertiaScale => body.inertia = body.inertia.map(|x| x * value),
-        Variable::CPto | Variable::KPto => {}
+        Variable::CPto | Variable::KPto | Variable::LatchHold | Variable::DeclutchTime => {}
+    }
+}
+
+/// The law with another hold time: T_L of latching, T_D of declutching (other laws as
+/// they are: the CLI refuses the variable for them).
+fn with_hold(control: Control, variable: Variable, value: f64) -> Control {
+    match (control, variable) {
+        (Control::Latching { latched, .. }, Variable::LatchHold) => Control::Latching {
+            hold: value,
+            latched,
+        },
+        (Control::Declutching { declutched, .. }, Variable::DeclutchTime) => {
+            Control::Declutching {
+                duration: value,
+                declutched,
+            }
+        }
+        (c, _) => c,
     }
 }
 

@@ -326,6 +326,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         window_periods: args.window_periods,
         integrator: Integrator::dop853(rtol, atol),
         objective,
+        sea: Vec::new(),
     };
     if matches!(case.pto.control, Control::Coulomb { .. })
         && bounds.iter().any(|b| b.variable == Variable::KPto)

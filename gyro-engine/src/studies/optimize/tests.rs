@@ -17,6 +17,7 @@ fn linear_case(control: Control) -> OptimizeCase {
         window_periods: 4,
         integrator: Integrator::dop853(1e-10, 1e-10),
         objective: Objective::MeanPower,
+        sea: Vec::new(),
     }
 }
 
@@ -316,4 +317,124 @@ fn basin_weighted_on_the_linear_model_finds_the_optimal_damping() {
         .map(|a| a.basin_fraction * a.mean_power_w)
         .sum();
     assert_eq!(r.mean_power_w, direct);
+}
+
+/// A sea of two cases on the linear model. Claim: its weighted power is
+/// `P(c) = Σ p_i ½ c |F_i|² / ((R + c)² + X_i²)` (each case's steady power, §1.1), whose
+/// maximum we locate on the formula by golden section; `optimize` over the sea finds it
+/// to 1 %, and the sea's objective is the weighted mean of the cases' own objectives.
+#[test]
+fn a_weighted_sea_finds_the_probability_weighted_optimum() {
+    let osc = Oscillator::of(&linear_model());
+    let cases = [(5.0, 8.0, 0.7), (8.0, 5.0, 0.3)];
+    let sea: Vec<SeaState> = cases
+        .iter()
+        .map(|&(period, deg, p)| SeaState {
+            excitation: Harmonic::from_degrees([0.0, deg, 0.0], period).unwrap(),
+            probability: p,
+        })
+        .collect();
+    let analytic = |c: f64| {
+        cases
+            .iter()
+            .map(|&(period, deg, p)| {
+                let omega = TAU / period;
+                let f = osc.torque_amplitude(f64::to_radians(deg), omega);
+                let x = osc.reactance(omega);
+                p * 0.5 * c * f * f / ((osc.resistance + c).powi(2) + x * x)
+            })
+            .sum::<f64>()
+    };
+    // Golden section on the formula (unimodal in c > 0).
+    let (mut a, mut b) = (500.0f64, 20000.0f64);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (x1, x2) = (b - g * (b - a), a + g * (b - a));
+        if analytic(x1) < analytic(x2) {
+            a = x1;
+        } else {
+            b = x2;
+        }
+    }
+    let c_opt = 0.5 * (a + b);
+    let case = OptimizeCase {
+        sea: sea.clone(),
+        transient_periods: 20,
+        window_periods: 4,
+        ..linear_case(Control::Damper)
+    };
+    let bounds = [Bound {
+        variable: Variable::CPto,
+        lo: 500.0,
+        hi: 20000.0,
+    }];
+    let r = optimize(&case, &bounds, None, &OptimizeOptions::default()).unwrap();
+    let c = r.optimum[0];
+    eprintln!(
+        "sea: analytical optimum {c_opt:.2} ({:.2} W), found {c:.2} ({:+.2e}), {:.2} W, {} evaluations",
+        analytic(c_opt),
+        c / c_opt - 1.0,
+        r.mean_power_w,
+        r.evaluations.len()
+    );
+    assert!((c / c_opt - 1.0).abs() < 0.01, "{c} vs {c_opt}");
+    assert!((r.mean_power_w / analytic(c_opt) - 1.0).abs() < 1e-3);
+    // The sea's objective is Σ p_i P_i over the cases' own.
+    let each: f64 = sea
+        .iter()
+        .map(|s| {
+            let one = OptimizeCase {
+                excitation: s.excitation.clone(),
+                sea: Vec::new(),
+                ..case.clone()
+            };
+            s.probability * one.mean_power(&bounds, &[c]).unwrap()
+        })
+        .sum();
+    let whole = case.mean_power(&bounds, &[c]).unwrap();
+    assert!((whole / each - 1.0).abs() < 1e-14, "{whole} vs {each}");
+}
+
+/// `latch_hold` reaches the latching law: an evaluation is the run of that hold time.
+#[test]
+fn the_latch_hold_variable_sets_the_laws_hold_time() {
+    let case = OptimizeCase {
+        kind: ModelKind::Full,
+        pto: Pto::new(
+            PtoLaw::Constant(20000.0),
+            Control::Latching {
+                hold: 1.0,
+                latched: false,
+            },
+        ),
+        transient_periods: 4,
+        window_periods: 4,
+        ..linear_case(Control::Damper)
+    };
+    let bounds = [Bound {
+        variable: Variable::LatchHold,
+        lo: 0.05,
+        hi: 2.0,
+    }];
+    let direct = |hold: f64| {
+        let fixed = OptimizeCase {
+            pto: Pto::new(
+                PtoLaw::Constant(20000.0),
+                Control::Latching {
+                    hold,
+                    latched: false,
+                },
+            ),
+            ..case.clone()
+        };
+        fixed.mean_power(&[], &[]).unwrap()
+    };
+    let (p1, p2) = (
+        case.mean_power(&bounds, &[0.1]).unwrap(),
+        case.mean_power(&bounds, &[0.8]).unwrap(),
+    );
+    eprintln!("latch hold 0.1 s: {p1} W, 0.8 s: {p2} W");
+    assert_eq!(p1, direct(0.1));
+    assert_eq!(p2, direct(0.8));
+    assert!((p1 / p2 - 1.0).abs() > 1e-3);
 }
