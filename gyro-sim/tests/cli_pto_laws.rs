@@ -38,13 +38,27 @@ fn every_law_reports_its_metrics_with_both_integrators() {
             "--coulomb-rate",
             "0.01",
         ],
+        &["--pto-law", "latching", "--latch-hold", "0.3"],
+        &["--pto-law", "declutching", "--declutch-time", "0.5"],
+        &[
+            "--pto-law",
+            "mppt",
+            "--mppt-window",
+            "10",
+            "--mppt-step",
+            "200",
+        ],
     ];
     for law in laws {
         for integrator in [
             &["--integrator", "dop853"][..],
             &["--integrator", "rk4", "--step", "1e-3"],
         ] {
-            let mut args = vec!["--c-pto", "4000"];
+            // At 8°, T = 5 s and c_PTO = 4000 the gyro ends up rotating (ε̇ < 0 throughout:
+            // nothing to latch after the start); at 20,000 it oscillates and stops twice a
+            // period.
+            let switching = matches!(law[1], "latching" | "declutching");
+            let mut args = vec!["--c-pto", if switching { "20000" } else { "4000" }];
             args.extend_from_slice(law);
             args.extend_from_slice(integrator);
             let v = json(&args);
@@ -72,8 +86,136 @@ fn every_law_reports_its_metrics_with_both_integrators() {
             if law[1] == "rated" {
                 assert!(peak <= 5000.0 * (1.0 + 1e-12));
             }
+            // The switching laws count their switches (two stops per 5 s period over
+            // 30 s, each with its end: about 24); the others have none.
+            match law[1] {
+                "latching" | "declutching" => {
+                    let n = m["switches"].as_u64().unwrap();
+                    assert!((20..=26).contains(&n), "{args:?}: {n}");
+                }
+                _ => assert!(m.get("switches").is_none(), "{args:?}"),
+            }
         }
     }
+}
+
+/// MPPT through the command: on the linear model (8°, T = 5 s) from c_PTO = 3000 with
+/// 10 s windows and 100 N m s/rad steps, the last window's c_PTO (the summary's
+/// `c_pto[1]`) is within 3 steps of c* = √(c_f² + (ω I_ζ)²) (Table 1's I_ζ, c_f = 2000),
+/// and the CSV's c_pto column is each window's, changing by one step at window ends.
+#[test]
+fn mppt_tracks_the_linear_models_optimal_damping() {
+    let i_zeta = 1113.04 + 2525.21 + 0.625 + 120.0;
+    let c_star = 2000f64.hypot(std::f64::consts::TAU / 5.0 * i_zeta);
+    let o = run(&[
+        "simulate",
+        "--model",
+        "linear",
+        "--period",
+        "5",
+        "--c-pto",
+        "3000",
+        "--pto-law",
+        "mppt",
+        "--mppt-window",
+        "10",
+        "--mppt-step",
+        "100",
+        "--duration",
+        "600",
+        "--dt-out",
+        "0.5",
+        "--out",
+        "-",
+        "--quiet",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let cs: Vec<f64> = o
+        .stdout
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| l.split(',').nth(7).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(cs[0], 3000.0);
+    for w in cs.windows(2) {
+        assert!(
+            w[0] == w[1] || ((w[1] - w[0]).abs() - 100.0).abs() < 1e-9,
+            "{w:?}"
+        );
+    }
+    let o = run(&[
+        "simulate",
+        "--model",
+        "linear",
+        "--period",
+        "5",
+        "--c-pto",
+        "3000",
+        "--pto-law",
+        "mppt",
+        "--mppt-window",
+        "10",
+        "--mppt-step",
+        "100",
+        "--duration",
+        "600",
+        "--json",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let last = v["c_pto"][1].as_f64().unwrap();
+    assert_eq!(v["c_pto"][0], 3000.0);
+    assert!((last - c_star).abs() <= 300.0, "{last} vs {c_star}");
+    assert_eq!(v["pto_metrics"]["law"], "mppt");
+}
+
+/// The CSV of a switching law: latched rows hold ε with ε̇ = 0 exactly; declutched rows
+/// absorb nothing (power_w = 0) while the gyro moves.
+#[test]
+fn latched_and_declutched_rows() {
+    let csv = |law: &[&str]| {
+        let mut all = vec![
+            "simulate",
+            "--duration",
+            "30",
+            "--period",
+            "5",
+            "--c-pto",
+            "20000",
+            "--dt-out",
+            "0.01",
+            "--out",
+            "-",
+            "--quiet",
+        ];
+        all.extend_from_slice(law);
+        let o = run(&all);
+        assert_eq!(o.code, 0, "{law:?}: {}", o.stderr);
+        let rows: Vec<Vec<f64>> = o
+            .stdout
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 3001);
+        rows
+    };
+    // Columns t,eps,eps_dot,power_w,...
+    let latched = csv(&["--pto-law", "latching", "--latch-hold", "0.5"]);
+    let held = latched.iter().filter(|r| r[2] == 0.0).count();
+    // About 12 holds of 0.5 s at 100 rows/s.
+    assert!(held > 400, "{held}");
+    let declutched = csv(&["--pto-law", "declutching", "--declutch-time", "0.5"]);
+    let idle = declutched
+        .iter()
+        .filter(|r| r[3] == 0.0 && r[2] != 0.0)
+        .count();
+    assert!(idle > 400, "{idle}");
+    let damper = csv(&[]);
+    assert_eq!(
+        damper.iter().filter(|r| r[3] == 0.0 && r[2] != 0.0).count(),
+        0
+    );
 }
 
 #[test]
@@ -105,6 +247,28 @@ fn the_damper_by_default_and_the_spec_law_when_no_flag() {
     // The flags override the spec's law.
     let over = json(&["--spec", s(&spec), "--c-pto", "4000", "--pto-law", "damper"]);
     assert_eq!(over["mean_power_w"], plain["mean_power_w"]);
+    // A switching law from the spec: `latch_hold` as `--latch-hold`.
+    let latched = dir.path().join("latched.toml");
+    let text = fs::read_to_string(workspace_file("model-spec/specs/horizontal-flywheel.toml"))
+        .unwrap()
+        .replacen(
+            "[pto]\n",
+            "[pto]\nlaw = \"latching\"\nlatch_hold = 0.4\n",
+            1,
+        );
+    fs::write(&latched, text).unwrap();
+    let from_spec = json(&["--spec", s(&latched), "--c-pto", "20000"]);
+    let flags = json(&[
+        "--c-pto",
+        "20000",
+        "--pto-law",
+        "latching",
+        "--latch-hold",
+        "0.4",
+    ]);
+    assert_eq!(from_spec["pto_metrics"]["law"], "latching");
+    assert!(from_spec["pto_metrics"]["switches"].as_u64().unwrap() > 0);
+    assert_eq!(from_spec["mean_power_w"], flags["mean_power_w"]);
 }
 
 #[test]

@@ -52,6 +52,36 @@ pub enum Control {
         /// ω_C, rad/s (> 0).
         rate_scale: f64,
     },
+    /// Latching: the damper, and at every stop of the precession (ε̇ crossing zero) a brake
+    /// holds ε for `hold` seconds (ε̇ = 0, ε̈ = 0, the generator's torque and power zero:
+    /// the brake's reaction torque does no work). The stops are events located on the
+    /// dense output ([`crate::simulate::run_switched`]); `latched` is the mode the run is
+    /// in (false at the start of a run).
+    Latching {
+        /// T_L, the hold time, s (> 0).
+        hold: f64,
+        /// Whether the brake holds now.
+        latched: bool,
+    },
+    /// Declutching: the damper, disengaged for `duration` seconds after every stop of the
+    /// precession (ε̇ crossing zero): τ = 0 and P = 0 while declutched, the gyro free.
+    /// `declutched` is the mode the run is in (false at the start of a run).
+    Declutching {
+        /// T_D, the time the PTO stays disengaged, s (> 0).
+        duration: f64,
+        /// Whether the PTO is disengaged now.
+        declutched: bool,
+    },
+    /// Perturb-and-observe maximum power point tracking: the damper, its c_PTO held over
+    /// windows of `window` seconds and moved by `step` after each, in the direction that
+    /// raised the window's mean power (reversed when it fell). The run's c_PTO starts at
+    /// the damping schedule's value at the start ([`crate::simulate::run_switched`]).
+    Mppt {
+        /// T_w, the window, s (> 0).
+        window: f64,
+        /// Δc, the step of c_PTO, N m s/rad (> 0).
+        step: f64,
+    },
 }
 
 /// The smoothing rate ω_C of the Coulomb law when none is given, rad/s: a thousandth of
@@ -82,6 +112,18 @@ impl Control {
                 torque: c.coulomb_torque.unwrap_or(0.0),
                 rate_scale: c.coulomb_rate.unwrap_or(DEFAULT_COULOMB_RATE),
             },
+            K::Latching => Control::Latching {
+                hold: c.latch_hold.unwrap_or(f64::INFINITY),
+                latched: false,
+            },
+            K::Declutching => Control::Declutching {
+                duration: c.declutch_time.unwrap_or(f64::INFINITY),
+                declutched: false,
+            },
+            K::Mppt => Control::Mppt {
+                window: c.mppt_window.unwrap_or(f64::INFINITY),
+                step: c.mppt_step.unwrap_or(0.0),
+            },
         }
     }
 
@@ -93,7 +135,16 @@ impl Control {
             Control::Saturated { .. } => "saturated",
             Control::Rated { .. } => "rated",
             Control::Coulomb { .. } => "coulomb",
+            Control::Latching { .. } => "latching",
+            Control::Declutching { .. } => "declutching",
+            Control::Mppt { .. } => "mppt",
         }
+    }
+
+    /// Whether the law switches between modes at events (latching, declutching): such a
+    /// run goes through [`crate::simulate::run_switched`].
+    pub fn is_switching(&self) -> bool {
+        matches!(self, Control::Latching { .. } | Control::Declutching { .. })
     }
 
     /// k_PTO, N m/rad (0 for the laws without a spring).
@@ -102,7 +153,11 @@ impl Control {
             Control::SpringDamper { stiffness }
             | Control::Saturated { stiffness, .. }
             | Control::Rated { stiffness, .. } => stiffness,
-            Control::Damper | Control::Coulomb { .. } => 0.0,
+            Control::Damper
+            | Control::Coulomb { .. }
+            | Control::Latching { .. }
+            | Control::Declutching { .. }
+            | Control::Mppt { .. } => 0.0,
         }
     }
 
@@ -122,7 +177,10 @@ impl Control {
             Control::Damper | Control::SpringDamper { .. } => {
                 Control::SpringDamper { stiffness: k }
             }
-            c @ Control::Coulomb { .. } => c,
+            c @ (Control::Coulomb { .. }
+            | Control::Latching { .. }
+            | Control::Declutching { .. }
+            | Control::Mppt { .. }) => c,
         }
     }
 }
@@ -189,6 +247,16 @@ impl Pto {
             Control::Coulomb { torque, rate_scale } => {
                 -c * eps_dot - torque * (eps_dot / rate_scale).tanh()
             }
+            // Latched, ε̇ = 0: the generator's torque is zero (the brake holds). MPPT: the
+            // damper at the window's c_PTO.
+            Control::Latching { .. } | Control::Mppt { .. } => -c * eps_dot,
+            Control::Declutching { declutched, .. } => {
+                if declutched {
+                    0.0
+                } else {
+                    -c * eps_dot
+                }
+            }
         }
     }
 
@@ -243,6 +311,9 @@ pub fn eps_ddot<M: EquationOfMotion + ?Sized>(
 ) -> f64 {
     if pto.is_damper() {
         model.eps_ddot(eps, eps_dot, motion, pto.damping.c_pto(t))
+    } else if let Control::Latching { latched: true, .. } = pto.control {
+        // The brake holds ε: whatever the forcing, ε̈ = 0 (its reaction torque balances it).
+        0.0
     } else {
         eps_ddot_with_torque(model, eps, eps_dot, motion, pto.torque(t, eps, eps_dot))
     }
@@ -376,6 +447,10 @@ mod tests {
             max_power: Some(7.0),
             coulomb_torque: None,
             coulomb_rate: None,
+            latch_hold: None,
+            declutch_time: None,
+            mppt_window: None,
+            mppt_step: None,
         };
         assert_eq!(
             Control::from_spec(Some(&spec)),

@@ -27,14 +27,16 @@ use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
 use super::StudyError;
+use super::attractors::{AttractorOptions, attractors};
 use super::continuation::{
     Case as ContinuationCase, ContinuationSettings, Parameter, bounding_bifurcations,
 };
+use super::regime::RegimeOptions;
 use crate::equations::{Equations, Jacobian, ModelKind};
 use crate::excitation::Harmonic;
 use crate::integrate::NoObserver;
-use crate::pto::{Pto, PtoLaw};
-use crate::simulate::{self, Integrator, PowerMeter, RunConfig};
+use crate::pto::{Control, Pto, PtoLaw};
+use crate::simulate::{self, Integrator, OneCoordinate, PowerMeter, RunConfig};
 use model_spec::Spec;
 
 /// A design variable.
@@ -49,18 +51,31 @@ pub enum Variable {
     SpinRate,
     /// A factor on the flywheel's three principal inertias (1 = the spec's).
     InertiaScale,
+    /// The latching law's hold time T_L, s.
+    LatchHold,
+    /// The declutching law's time T_D, s.
+    DeclutchTime,
 }
 
 impl Variable {
     /// Every variable, in the order of [`NAMES`](Self::NAMES).
-    pub const ALL: [Variable; 4] = [
+    pub const ALL: [Variable; 6] = [
         Variable::CPto,
         Variable::KPto,
         Variable::SpinRate,
         Variable::InertiaScale,
+        Variable::LatchHold,
+        Variable::DeclutchTime,
     ];
     /// The names `--vary` takes.
-    pub const NAMES: [&'static str; 4] = ["c_pto", "k_pto", "spin_rate", "inertia_scale"];
+    pub const NAMES: [&'static str; 6] = [
+        "c_pto",
+        "k_pto",
+        "spin_rate",
+        "inertia_scale",
+        "latch_hold",
+        "declutch_time",
+    ];
 
     /// The variable's name.
     pub fn name(self) -> &'static str {
@@ -110,6 +125,16 @@ pub enum Objective {
         /// δ, N m s/rad.
         delta: f64,
     },
+    /// Σ fraction × mean power over the attractors of the attractor census
+    /// ([`attractors`](super::attractors::attractors)) at the point: the power to expect
+    /// when the gyro starts anywhere in the census's box of initial states, rather than
+    /// from rest (the damper law).
+    BasinWeighted {
+        /// The census's initial states.
+        samples: usize,
+        /// The seed of their quasi-random sequence.
+        seed: u64,
+    },
 }
 
 impl Objective {
@@ -118,6 +143,7 @@ impl Objective {
         match self {
             Objective::MeanPower => "mean-power",
             Objective::Margin { .. } => "margin",
+            Objective::BasinWeighted { .. } => "basin-weighted",
         }
     }
 }
@@ -132,8 +158,12 @@ pub struct OptimizeCase {
     pub origin: String,
     /// Which model.
     pub kind: ModelKind,
-    /// The platform motion.
+    /// The platform motion (with a `sea`, its first case: what `margin` and
+    /// `basin-weighted` would follow, which refuse a sea).
     pub excitation: Harmonic,
+    /// A sea of weighted harmonic cases (a case list or a scatter diagram); empty for the
+    /// one case `excitation`. The objective is then `Σ p_i P_i / Σ p_i`.
+    pub sea: Vec<SeaState>,
     /// The PTO at the start: its law, and c_PTO and k_PTO where they are not varied.
     pub pto: Pto,
     /// Forcing periods from rest discarded.
@@ -144,6 +174,15 @@ pub struct OptimizeCase {
     pub integrator: Integrator,
     /// What is maximised.
     pub objective: Objective,
+}
+
+/// One harmonic case of a sea and its probability (its weight).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeaState {
+    /// The platform motion.
+    pub excitation: Harmonic,
+    /// p_i ≥ 0 (the sea's weights need not sum to 1: they are normalised).
+    pub probability: f64,
 }
 
 /// The search's settings.
@@ -184,6 +223,10 @@ pub struct Evaluation {
     /// With `margin`: that bifurcation's kind.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bifurcation: Option<&'static str>,
+    /// With `basin-weighted`: each attractor's `[basin fraction, mean power (W)]`, by
+    /// decreasing fraction (`mean_power_w` is then Σ fraction × power).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attractors: Option<Vec<[f64; 2]>>,
     /// Whether the search asked for a point outside the bounds (then penalised).
     pub clamped: bool,
     /// Why the run failed, if it did.
@@ -251,7 +294,100 @@ impl OptimizeCase {
         let (spec, pto) = self.at(bounds, x);
         let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
             .map_err(|e| StudyError::Optimize(e.to_string()))?;
-        self.window_power(&model, pto)
+        if self.sea.is_empty() {
+            return self.window_power(&model, pto, &self.excitation);
+        }
+        self.sea_power(&model, pto)
+    }
+
+    /// The probability-weighted mean power over the sea, `Σ p_i P_i / Σ p_i`, the cases
+    /// run in parallel.
+    fn sea_power(&self, model: &Equations, pto: Pto) -> Result<f64, StudyError> {
+        use rayon::prelude::*;
+        let powers: Vec<f64> = self
+            .sea
+            .par_iter()
+            .map(|c| self.window_power(model, pto, &c.excitation))
+            .collect::<Result<_, _>>()?;
+        let total: f64 = self.sea.iter().map(|c| c.probability).sum();
+        let weighted: f64 = self
+            .sea
+            .iter()
+            .zip(&powers)
+            .map(|(c, p)| c.probability * p)
+            .sum();
+        Ok(weighted / total)
+    }
+
+    /// The objective's power at `x`: the window's mean power, or with `basin-weighted`
+    /// Σ fraction × power over the census's attractors (what the report's powers are).
+    ///
+    /// # Errors
+    /// As [`mean_power`](Self::mean_power) and [`basin_weighted`](Self::basin_weighted).
+    pub fn objective_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        match self.objective {
+            Objective::BasinWeighted { .. } => Ok(self.basin_weighted(bounds, x)?.0),
+            _ => self.mean_power(bounds, x),
+        }
+    }
+
+    /// The census at `x` (the damper at the point's c_PTO, the case's transient and
+    /// window, no Lyapunov exponent; with the full model each periodic orbit converged by
+    /// shooting, as `gyro-sim attractors`): Σ fraction × mean power, and each attractor's
+    /// `[fraction, power]`.
+    ///
+    /// # Errors
+    /// The model's, or a run of the census.
+    pub fn basin_weighted(
+        &self,
+        bounds: &[Bound],
+        x: &[f64],
+    ) -> Result<(f64, Vec<[f64; 2]>), StudyError> {
+        let (spec, pto) = self.at(bounds, x);
+        let spec = spec.as_ref().unwrap_or(&self.spec);
+        let model = Equations::new(spec, &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let jacobian = match self.kind {
+            ModelKind::Full => Some(
+                Jacobian::new(spec, &self.origin)
+                    .map_err(|e| StudyError::Optimize(e.to_string()))?,
+            ),
+            _ => None,
+        };
+        let opts = self.census_options();
+        basin_weighted_power(
+            &model,
+            jacobian.as_ref(),
+            &self.excitation,
+            pto.c_pto(0.0),
+            &opts,
+        )
+    }
+
+    /// The census's settings of the `basin-weighted` objective (the defaults of
+    /// [`AttractorOptions`] otherwise).
+    pub fn census_options(&self) -> AttractorOptions {
+        let (samples, seed) = match self.objective {
+            Objective::BasinWeighted { samples, seed } => (samples, seed),
+            _ => (AttractorOptions::default().samples, 0),
+        };
+        let (rtol, atol) = match self.integrator {
+            Integrator::Dop853(o) => (o.rtol, o.atol),
+            Integrator::Rk4 { .. } => (1e-9, 1e-9),
+        };
+        AttractorOptions {
+            samples,
+            seed,
+            regime: RegimeOptions {
+                transient_periods: self.transient_periods,
+                window_periods: self.window_periods,
+                lyapunov_periods: 0,
+                rtol,
+                atol,
+                y0: [0.0, 0.0],
+            },
+            ..AttractorOptions::default()
+        }
     }
 
     /// The nearest bifurcation within `2δ` of the orbit a run from rest reaches at `x`
@@ -295,6 +431,9 @@ impl OptimizeCase {
             match b.variable {
                 Variable::CPto => pto.damping = PtoLaw::Constant(v),
                 Variable::KPto => pto.control = pto.control.with_stiffness(v),
+                Variable::LatchHold | Variable::DeclutchTime => {
+                    pto.control = with_hold(pto.control, b.variable, v);
+                }
                 Variable::SpinRate | Variable::InertiaScale => {
                     let s = spec.get_or_insert_with(|| self.spec.clone());
                     apply(s, b.variable, v);
@@ -304,13 +443,22 @@ impl OptimizeCase {
         (spec, pto)
     }
 
-    /// The window's mean power of `model` with `pto`, from rest.
-    fn window_power(&self, model: &Equations, pto: Pto) -> Result<f64, StudyError> {
-        let period = self.excitation.period();
+    /// The window's mean power of `model` with `pto` under `excitation`, from rest.
+    fn window_power(
+        &self,
+        model: &Equations,
+        pto: Pto,
+        excitation: &Harmonic,
+    ) -> Result<f64, StudyError> {
+        let period = excitation.period();
         let settle = self.transient_periods as f64 * period;
         let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
+        // Every law through the switched driver (one segment unless the law switches; a
+        // switching law's window starts in its free mode).
         let y = if settle > 0.0 {
-            simulate::run(model, &self.excitation, &cfg, &mut NoObserver)?.y
+            simulate::run_switched(model, excitation, &cfg, &mut NoObserver)?
+                .outcome
+                .y
         } else {
             cfg.y0
         };
@@ -321,7 +469,7 @@ impl OptimizeCase {
             ..cfg
         };
         let mut meter = PowerMeter::new(pto);
-        simulate::run(model, &self.excitation, &window, &mut meter)?;
+        simulate::run_switched(model, excitation, &window, &mut meter)?;
         Ok(meter.mean_w())
     }
 
@@ -330,6 +478,28 @@ impl OptimizeCase {
     pub fn has_flywheel(&self) -> bool {
         flywheel(&self.spec).is_some()
     }
+}
+
+/// The census of `model` at `c_pto` ([`attractors`]) and its basin-weighted power
+/// `Σ_a f_a P_a` over its attractors a (basin fraction f_a, mean power P_a of the
+/// attractor's window), with each attractor's `[f_a, P_a]`.
+///
+/// # Errors
+/// A run of the census.
+pub fn basin_weighted_power<R: OneCoordinate + ?Sized>(
+    model: &R,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    opts: &AttractorOptions,
+) -> Result<(f64, Vec<[f64; 2]>), StudyError> {
+    let census = attractors(model, jacobian, excitation, c_pto, opts, &())?;
+    let each: Vec<[f64; 2]> = census
+        .attractors
+        .iter()
+        .map(|a| [a.basin_fraction, a.mean_power_w])
+        .collect();
+    Ok((each.iter().map(|[f, p]| f * p).sum(), each))
 }
 
 /// The spinning body's index (the flywheel).
@@ -351,7 +521,25 @@ fn apply(spec: &mut Spec, variable: Variable, value: f64) {
             }
         }
         Variable::InertiaScale => body.inertia = body.inertia.map(|x| x * value),
-        Variable::CPto | Variable::KPto => {}
+        Variable::CPto | Variable::KPto | Variable::LatchHold | Variable::DeclutchTime => {}
+    }
+}
+
+/// The law with another hold time: T_L of latching, T_D of declutching (other laws as
+/// they are: the CLI refuses the variable for them).
+fn with_hold(control: Control, variable: Variable, value: f64) -> Control {
+    match (control, variable) {
+        (Control::Latching { latched, .. }, Variable::LatchHold) => Control::Latching {
+            hold: value,
+            latched,
+        },
+        (Control::Declutching { declutched, .. }, Variable::DeclutchTime) => {
+            Control::Declutching {
+                duration: value,
+                declutched,
+            }
+        }
+        (c, _) => c,
     }
 }
 
@@ -375,6 +563,7 @@ impl Problem<'_> {
             .map(|(b, &v)| b.value_at(v))
             .collect();
         // The window's power and the margin's continuation are independent: in parallel.
+        let mut basins = None;
         let result = match self.case.objective {
             Objective::MeanPower => self.case.mean_power(self.bounds, &x).map(|p| (p, None)),
             Objective::Margin { delta } => {
@@ -383,6 +572,12 @@ impl Problem<'_> {
                     || self.case.margin(self.bounds, &x, delta),
                 );
                 p.and_then(|p| Ok((p, Some(m?))))
+            }
+            Objective::BasinWeighted { .. } => {
+                self.case.basin_weighted(self.bounds, &x).map(|(p, each)| {
+                    basins = Some(each);
+                    (p, None)
+                })
             }
         };
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
@@ -401,6 +596,7 @@ impl Problem<'_> {
             mean_power_w: power,
             margin: nearest.map(|m| m.0),
             bifurcation: nearest.map(|m| m.1),
+            attractors: basins,
             clamped: outside > 0.0,
             error,
             cost: f64::NAN,
@@ -444,7 +640,7 @@ pub fn optimize(
         Some(s) => s.to_vec(),
         None => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
     };
-    let p0 = case.mean_power(bounds, &start)?;
+    let p0 = case.objective_power(bounds, &start)?;
     let log = std::sync::Mutex::new(Vec::new());
     let problem = Problem {
         case,
@@ -525,7 +721,7 @@ fn robustness(
             let at = |factor: f64| {
                 let mut x = optimum.to_vec();
                 x[i] *= factor;
-                (x[i], case.mean_power(bounds, &x).ok())
+                (x[i], case.objective_power(bounds, &x).ok())
             };
             let (lo, plo) = at(1.0 - step);
             let (hi, phi) = at(1.0 + step);

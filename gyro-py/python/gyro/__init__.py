@@ -68,6 +68,10 @@ _PTO_LAW = {
     "max_power": _NUM,
     "coulomb_torque": _NUM,
     "coulomb_rate": _NUM,
+    "latch_hold": _NUM,
+    "declutch_time": _NUM,
+    "mppt_window": _NUM,
+    "mppt_step": _NUM,
 }
 # A hull's waves in metres (`--heading` apart: heading_sweep has `headings`).
 _SEA = {
@@ -143,6 +147,8 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "vary": _BOUNDS,
         "objective": _CHOICE,
         "margin_delta": _NUM,
+        "basin_samples": _COUNT,
+        "basin_seed": _COUNT,
         "c_pto": _NUM,
         **_PTO_LAW,
         "transient_periods": _COUNT,
@@ -484,6 +490,10 @@ def simulate(
     max_power: Optional[float] = None,
     coulomb_torque: Optional[float] = None,
     coulomb_rate: Optional[float] = None,
+    latch_hold: Optional[float] = None,
+    declutch_time: Optional[float] = None,
+    mppt_window: Optional[float] = None,
+    mppt_step: Optional[float] = None,
     duration: Optional[float] = None,
     dt_out: Optional[float] = None,
     eps0: Optional[float] = None,
@@ -515,10 +525,12 @@ def simulate(
     run instead), ``period_range=(3, 15)``, ``sweep="frequency"``, ``c_pto`` the spec's
     damping (or ``c_pto_ramp=(C0, C1)``), ``pto_law`` the spec's law or ``"damper"``
     (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
-    with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``:
-    docs/pto.md), ``duration=140`` (s), ``dt_out=0.01`` (s),
-    ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"`` with ``step``, or
-    ``"taylor"``: one-coordinate runs of the full model only, docs/cli.md §3),
+    with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``,
+    ``"latching"`` with ``latch_hold``, ``"declutching"`` with ``declutch_time``,
+    ``"mppt"`` with ``mppt_window`` and ``mppt_step``: docs/pto.md), ``duration=140`` (s),
+    ``dt_out=0.01`` (s), ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"``
+    with ``step``, or ``"taylor"``: one-coordinate runs of the full model only,
+    docs/cli.md §3),
     ``rtol=1e-9``, ``atol=1e-9``, ``max_steps=100000000``, ``model="full"``. For a spec
     of several coordinates (§3.5): ``coordinate`` (default the first joint), ``q0``
     (``{"NAME": angle, "NAME_dot": rate}``) and ``wave_moment`` (``{"pitch": N m}``).
@@ -637,6 +649,8 @@ def optimize(
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
     objective: Optional[str] = None,
     margin_delta: Optional[float] = None,
+    basin_samples: Optional[int] = None,
+    basin_seed: Optional[int] = None,
     roll_deg: Optional[float] = None,
     pitch_deg: Optional[float] = None,
     yaw_deg: Optional[float] = None,
@@ -648,6 +662,10 @@ def optimize(
     max_power: Optional[float] = None,
     coulomb_torque: Optional[float] = None,
     coulomb_rate: Optional[float] = None,
+    latch_hold: Optional[float] = None,
+    declutch_time: Optional[float] = None,
+    mppt_window: Optional[float] = None,
+    mppt_step: Optional[float] = None,
     transient_periods: Optional[int] = None,
     window_periods: Optional[int] = None,
     max_iters: Optional[int] = None,
@@ -661,7 +679,8 @@ def optimize(
 
     ``vary``: ``{"c_pto": (0, 20000), "k_pto": (-1e4, 3e4, 0)}`` (bounds and an optional
     start), or the flag's texts ``["c_pto:0:20000"]``. Defaults (None):
-    ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``), the law of
+    ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``, or
+    ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``), the law of
     :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
     """
     given = dict(locals())
