@@ -163,6 +163,7 @@ impl<const N: usize> Step<'_, N> {
                 cost: 0,
                 high: Cell::new(None),
             },
+            Interp::Taylor { coeffs } => Interp::Taylor { coeffs },
         };
         let step = Step {
             t_old: self.t_old,

@@ -373,6 +373,7 @@ impl OptimizeCase {
         };
         let (rtol, atol) = match self.integrator {
             Integrator::Dop853(o) => (o.rtol, o.atol),
+            Integrator::Taylor(o) => (o.rtol, o.atol),
             Integrator::Rk4 { .. } => (1e-9, 1e-9),
         };
         AttractorOptions {
@@ -533,12 +534,10 @@ fn with_hold(control: Control, variable: Variable, value: f64) -> Control {
             hold: value,
             latched,
         },
-        (Control::Declutching { declutched, .. }, Variable::DeclutchTime) => {
-            Control::Declutching {
-                duration: value,
-                declutched,
-            }
-        }
+        (Control::Declutching { declutched, .. }, Variable::DeclutchTime) => Control::Declutching {
+            duration: value,
+            declutched,
+        },
         (c, _) => c,
     }
 }
