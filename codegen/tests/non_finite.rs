@@ -185,7 +185,7 @@ fn the_shipped_specs_generate_no_non_finite_literal() {
     }
     for (name, spec) in single {
         let (files, _) = generate(&spec, &SpecSource::new(&name, b"")).expect("generates");
-        assert_eq!(files.len(), 5);
+        assert_eq!(files.len(), 6);
         for f in files {
             let words = non_finite_words(&f.contents);
             assert!(words.is_empty(), "{name}: {}: {words:?}", f.name);

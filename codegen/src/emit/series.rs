@@ -89,6 +89,19 @@ impl std::fmt::Display for OrderCost {
 }
 
 impl Program {
+    /// Whether every number the program would write is finite.
+    fn literals_are_finite(&self) -> bool {
+        let root = match self.root {
+            Val::Num(x) | Val::Slot(x, _) => x.is_finite(),
+        };
+        root && self.ops.iter().all(|op| match op {
+            Op::Lin {
+                terms, constant, ..
+            } => constant.is_finite() && terms.iter().all(|(s, _)| s.is_finite()),
+            _ => true,
+        })
+    }
+
     /// The operation count of order k ≥ 1 (adds, multiplications and divisions).
     pub fn cost(&self) -> OrderCost {
         let mut c = OrderCost::default();
@@ -132,6 +145,17 @@ pub const PITCH_ONLY_ZEROS: [usize; 6] = [2, 4, 5, 7, 8, 10];
 /// Lowers the full model's ε̈ of one flavour (the specialised one: its numbers are
 /// folded, so every leaf is an input), the inputs `zero` being identically zero.
 pub fn lower_full(d: &Derivation, zero: &[usize]) -> Program {
+    let folded = lower_full_with(d, zero, true);
+    if folded.literals_are_finite() {
+        return folded;
+    }
+    // Folding multiplies the spec's numbers at generation time, which can overflow where
+    // the model's own evaluation would not (a spec number near f64::MAX): then every
+    // number gets a slot of its own and only the DAG's literals are written.
+    lower_full_with(d, zero, false)
+}
+
+fn lower_full_with(d: &Derivation, zero: &[usize], fold: bool) -> Program {
     let pool = &d.system.pool;
     let model = d.model(ModelKind::Full);
     let inputs: FxHashMap<ExprId, usize> = d
@@ -146,6 +170,7 @@ pub fn lower_full(d: &Derivation, zero: &[usize]) -> Program {
         pool,
         inputs,
         zero: zero.to_vec(),
+        fold,
         memo: FxHashMap::default(),
         products: FxHashMap::default(),
         powers: FxHashMap::default(),
@@ -272,6 +297,8 @@ struct Lowering<'a> {
     inputs: FxHashMap<ExprId, usize>,
     /// Input slots that are identically zero.
     zero: Vec<usize>,
+    /// Numbers folded into scales and constants (else each number is a slot).
+    fold: bool,
     memo: FxHashMap<ExprId, Val>,
     products: FxHashMap<(usize, usize), usize>,
     powers: FxHashMap<(usize, u32), usize>,
@@ -291,7 +318,16 @@ impl Lowering<'_> {
             return v;
         }
         let v = match self.pool.node(e).clone() {
-            Node::Num(n) => Val::Num(n.to_f64()),
+            Node::Num(n) if self.fold => Val::Num(n.to_f64()),
+            Node::Num(n) => {
+                let out = self.fresh();
+                self.ops.push(Op::Lin {
+                    out,
+                    terms: Vec::new(),
+                    constant: n.to_f64(),
+                });
+                Val::Slot(1.0, out)
+            }
             Node::Sym(_) => {
                 let slot = *self
                     .inputs
