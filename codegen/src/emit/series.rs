@@ -697,6 +697,7 @@ mod tests {
             pool: &p,
             inputs: [(x, 0)].into_iter().collect(),
             zero: Vec::new(),
+            fold: true,
             memo: FxHashMap::default(),
             products: FxHashMap::default(),
             powers: FxHashMap::default(),
