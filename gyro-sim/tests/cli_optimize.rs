@@ -238,3 +238,128 @@ fn bad_flags_exit_2_naming_them() {
     assert_usage_error(&run(&args), &args, "--evaluations", "no/such/dir");
     assert!(entries(dir.path()).is_empty());
 }
+
+/// The linear model's flags without a harmonic case (for `--sea`).
+const LINEAR_SEA: &[&str] = &[
+    "optimize",
+    "--model",
+    "linear",
+    "--transient-periods",
+    "30",
+    "--window-periods",
+    "4",
+];
+
+#[test]
+fn a_scatter_diagram_finds_the_probability_weighted_optimum() {
+    // Claim: under pitch θ_i cos ω_i t the linear model's steady power is
+    // P_i(c) = ½ c (I_fx Ω θ_i ω_i)² / ((c_f + c)² + (ω_i I_ζ)²) (docs/pto.md §1.1); over a
+    // sea it is Σ p_i P_i / Σ p_i, whose maximum we locate on the formula (golden section;
+    // the constant I_fx Ω cancels). Cases: T = 5 s at 8° (p 0.7), T = 8 s at 5° (p 0.3).
+    let i_zeta = 1113.04 + 2525.21 + 0.625 + 120.0;
+    let cases = [(8.0f64, 5.0f64, 0.7), (5.0, 8.0, 0.3)];
+    let weighted = |c: f64| -> f64 {
+        cases
+            .iter()
+            .map(|&(deg, t, p)| {
+                let (w, th) = (TAU / t, deg.to_radians());
+                p * c * (th * w).powi(2) / ((2000.0 + c).powi(2) + (w * i_zeta).powi(2))
+            })
+            .sum()
+    };
+    let (mut a, mut b) = (500.0f64, 20000.0f64);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (x1, x2) = (b - g * (b - a), a + g * (b - a));
+        if weighted(x1) < weighted(x2) {
+            a = x1;
+        } else {
+            b = x2;
+        }
+    }
+    let c_opt = 0.5 * (a + b);
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sea.csv");
+    fs::write(
+        &csv,
+        "# a two-state sea\nperiod_s,amplitude_deg,probability\n5,8,0.7\n8,5,0.3\n",
+    )
+    .unwrap();
+    let mut args = LINEAR_SEA.to_vec();
+    args.extend_from_slice(&["--sea", s(&csv), "--vary", "c_pto:500:20000", "--json"]);
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    let c = v["optimum"][0].as_f64().unwrap();
+    eprintln!("sea optimum {c} vs the formula's {c_opt}");
+    assert!((c / c_opt - 1.0).abs() < 0.01, "{c} vs {c_opt}");
+    assert_eq!(v["sea"].as_array().unwrap().len(), 2);
+    assert_eq!(v["sea"][1]["period_s"], 8.0);
+    assert!(v.get("period_s").is_none(), "{v}");
+    // The same sea as a case list gives the same result, bit for bit.
+    let json = dir.path().join("sea.json");
+    fs::write(
+        &json,
+        r#"[{"amplitude_deg": 8, "period_s": 5, "probability": 0.7},
+            {"amplitude_deg": 5, "period_s": 8, "probability": 0.3}]"#,
+    )
+    .unwrap();
+    let at = args.iter().position(|a| *a == s(&csv)).unwrap();
+    args[at] = s(&json);
+    let o = run(&args);
+    let w: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(w["optimum"], v["optimum"]);
+    assert_eq!(w["mean_power_w"], v["mean_power_w"]);
+}
+
+#[test]
+fn a_bad_sea_exits_2_naming_the_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sea.csv");
+    fs::write(
+        &csv,
+        "amplitude_deg,period_s,probability\n8,5,0.5\n8,five,0.5\n",
+    )
+    .unwrap();
+    let mut args = LINEAR_SEA.to_vec();
+    args.extend_from_slice(&["--sea", s(&csv), "--vary", "c_pto:500:20000"]);
+    let o = run(&args);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr
+            .contains("sea.csv:3:3: expected a number (period_s), found `five`"),
+        "{}",
+        o.stderr
+    );
+    fs::write(&csv, "amplitude_deg,period_s,probability\n8,5,0.5\n").unwrap();
+    for (extra, flag) in [
+        (&["--period", "5"][..], "--period"),
+        (&["--objective", "basin-weighted"][..], "--sea"),
+    ] {
+        let mut a = args.clone();
+        a.extend_from_slice(extra);
+        let o = run(&a);
+        assert_eq!(o.code, 2, "{extra:?}: {}", o.stderr);
+        assert!(o.stderr.contains(flag), "{extra:?}: {}", o.stderr);
+    }
+}
+
+#[test]
+fn a_varied_parameter_of_the_law_is_not_asked_for_again() {
+    // `--vary k_pto` with the spring–damper law needs no --k-pto: the variable sets it.
+    let v = optimize(&[
+        "--pto-law",
+        "spring-damper",
+        "--c-pto",
+        "4000",
+        "--vary",
+        "k_pto:-5000:5000",
+        "--max-iters",
+        "5",
+    ]);
+    assert_eq!(v["law"], "spring-damper");
+    // A hold time belongs to its law.
+    let mut args = LINEAR.to_vec();
+    args.extend_from_slice(&["--vary", "latch_hold:0.1:1"]);
+    assert_usage_error(&run(&args), &args, "--vary", "latch_hold");
+}

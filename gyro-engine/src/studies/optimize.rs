@@ -271,6 +271,10 @@ pub struct OptimizeReport {
     pub iterations: u64,
     /// Why the search stopped (argmin's words).
     pub termination: String,
+    /// When the search itself failed midway (argmin's error): the optimum and the
+    /// evaluations are what was done before it, kept so that nothing is lost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failed: Option<String>,
     /// Every evaluation, in order.
     pub evaluations: Vec<Evaluation>,
     /// The power at ± the robustness step of each variable, the others at the optimum.
@@ -640,6 +644,12 @@ pub fn optimize(
         None => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
     };
     let p0 = case.objective_power(bounds, &start)?;
+    if !p0.is_finite() {
+        return Err(StudyError::Optimize(format!(
+            "the starting point's mean power is {p0} (its run grows without bound): expected \
+             a finite power to scale the search by; choose another START"
+        )));
+    }
     let log = std::sync::Mutex::new(Vec::new());
     let problem = Problem {
         case,
@@ -663,14 +673,21 @@ pub fn optimize(
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(options.tolerance)
         .map_err(|e| StudyError::Optimize(format!("Nelder–Mead: {e}")))?;
-    let result = Executor::new(problem, solver)
+    let run = Executor::new(problem, solver)
         .configure(|s| s.max_iters(options.max_iters))
-        .run()
-        .map_err(|e| StudyError::Optimize(format!("Nelder–Mead: {e}")))?;
-    let state = result.state();
-    let iterations = state.get_iter();
-    let termination = state.get_termination_status().to_string();
-    drop(result);
+        .run();
+    let (iterations, termination, failed) = match run {
+        Ok(result) => {
+            let state = result.state();
+            (
+                state.get_iter(),
+                state.get_termination_status().to_string(),
+                None,
+            )
+        }
+        // The iterations made are argmin's to know, and gone with its error.
+        Err(e) => (0, "failed".to_owned(), Some(format!("Nelder–Mead: {e}"))),
+    };
     let evaluations = log.into_inner().unwrap_or_else(|e| e.into_inner());
     // The evaluation of least cost (the simplex's best vertex is one of them).
     let best = evaluations
@@ -698,6 +715,7 @@ pub fn optimize(
         margin,
         iterations,
         termination,
+        failed,
         evaluations,
         robustness,
     })

@@ -145,6 +145,7 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "model": _CHOICE,
         **_HARMONIC,
         "vary": _BOUNDS,
+        "sea": _TEXT,
         "objective": _CHOICE,
         "margin_delta": _NUM,
         "basin_samples": _COUNT,
@@ -647,6 +648,7 @@ def optimize(
     spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
     *,
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
+    sea: Union[None, str, "_os.PathLike[str]"] = None,
     objective: Optional[str] = None,
     margin_delta: Optional[float] = None,
     basin_samples: Optional[int] = None,
@@ -682,9 +684,14 @@ def optimize(
     ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``, or
     ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``), the law of
     :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
+    ``sea``: a scatter diagram (``.csv``, columns ``amplitude_deg,period_s,probability``) or
+    a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is
+    then the probability-weighted mean power (docs/pto.md §3).
     """
     given = dict(locals())
     given.pop("spec")
+    if sea is not None:
+        given["sea"] = _os.fspath(sea)
     return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("optimize", given, ["--json"]))))
 
 

@@ -206,6 +206,7 @@ def optimize(
     spec: _SpecLike = None,
     *,
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
+    sea: Union[None, str, "os.PathLike[str]"] = None,
     objective: Optional[str] = None,
     margin_delta: Optional[float] = None,
     basin_samples: Optional[int] = None,

@@ -42,6 +42,7 @@ pub mod power_map;
 pub mod progress;
 pub mod pto_law;
 pub mod regime;
+pub mod sea;
 pub mod simulate;
 pub mod simulate_hull;
 pub mod simulate_tree;

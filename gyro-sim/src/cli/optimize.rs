@@ -20,6 +20,7 @@ use super::CliError;
 use super::args::{HarmonicArgs, Num, SpecArgs, damping, num};
 use super::budget;
 use super::pto_law::PtoLawArgs;
+use super::sea::SeaCase;
 use super::study::{ReportArgs, ToleranceArgs, check_output_path, emit, emit_json, power, sig};
 
 /// `--objective` choices.
@@ -45,10 +46,18 @@ pub struct OptimizeArgs {
     pub waves: HarmonicArgs,
 
     /// A variable and its bounds, `NAME:LO:HI` or `NAME:LO:HI:START`, repeatable; NAME is
-    /// c_pto (N m s/rad), k_pto (N m/rad), spin_rate (rad/s, the flywheel's) or
-    /// inertia_scale (a factor on the flywheel's inertias) [START default: the middle].
+    /// c_pto (N m s/rad), k_pto (N m/rad), spin_rate (rad/s, the flywheel's),
+    /// inertia_scale (a factor on the flywheel's inertias), latch_hold (s, with --pto-law
+    /// latching) or declutch_time (s, with --pto-law declutching) [START default: the
+    /// middle].
     #[arg(long, value_name = "NAME:LO:HI[:START]", required = true)]
     pub vary: Vec<String>,
+
+    /// A sea of weighted cases of pitch instead of the one harmonic case: a scatter
+    /// diagram FILE.csv (columns amplitude_deg,period_s,probability) or a case list
+    /// FILE.json; the objective is then Σ p_i P_i / Σ p_i (`mean-power` only).
+    #[arg(long, value_name = "FILE")]
+    pub sea: Option<PathBuf>,
 
     /// What to maximise.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::MeanPower)]
@@ -255,7 +264,64 @@ pub struct Prepared {
     start: Option<Vec<f64>>,
     options: OptimizeOptions,
     amplitude_deg: [f64; 3],
+    /// The sea's cases as read (`--sea`), empty for one harmonic case.
+    sea: Vec<SeaCase>,
     provenance: gyro_engine::provenance::Provenance,
+}
+
+/// The sea of `--sea` (none without it): only with `mean-power`, and instead of the
+/// harmonic flags. The excitation is then the sea's first case.
+fn sea(args: &OptimizeArgs) -> Result<Vec<SeaCase>, CliError> {
+    let Some(path) = &args.sea else {
+        return Ok(Vec::new());
+    };
+    if args.objective != ObjectiveArg::MeanPower {
+        return Err(CliError::flag(
+            "--sea",
+            "--objective mean-power (a sea's cases are not followed by continuation or \
+             a census)",
+            &format!("--objective {}", objective_name(args.objective)),
+        ));
+    }
+    for flag in ["roll_deg", "pitch_deg", "yaw_deg", "period"] {
+        if super::explicit(flag) {
+            return Err(CliError::Usage(format!(
+                "--{}: expected nothing with --sea (its cases give the amplitudes and periods), \
+                 found a value",
+                flag.replace('_', "-")
+            )));
+        }
+    }
+    super::sea::read(path)
+}
+
+/// The law's flags with a placeholder for each parameter a `--vary` sets (k_pto,
+/// latch_hold, declutch_time): its value is the variable's at every evaluation, so the law
+/// does not also ask for it.
+fn law_with_varied(law: &PtoLawArgs, bounds: &[Bound]) -> PtoLawArgs {
+    let mut law = law.clone();
+    let placeholder = |b: &Bound| {
+        Some(Num {
+            value: 0.5 * (b.lo + b.hi),
+            text: "(varied)".to_owned(),
+        })
+    };
+    use super::pto_law::LawArg;
+    let named = law.pto_law;
+    for b in bounds {
+        let slot = match (b.variable, named) {
+            (Variable::KPto, Some(LawArg::SpringDamper | LawArg::Saturated | LawArg::Rated)) => {
+                &mut law.k_pto
+            }
+            (Variable::LatchHold, Some(LawArg::Latching)) => &mut law.latch_hold,
+            (Variable::DeclutchTime, Some(LawArg::Declutching)) => &mut law.declutch_time,
+            _ => continue,
+        };
+        if slot.is_none() {
+            *slot = placeholder(b);
+        }
+    }
+    law
 }
 
 /// Checks the flags, reads the spec and loads the model.
@@ -279,7 +345,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         .as_ref()
         .map(|n| damping("--c-pto", n))
         .transpose()?;
-    let control = args.pto_law.validate()?;
+    let control = law_with_varied(&args.pto_law, &bounds).validate()?;
     let (rtol, atol) = args.tolerances.values()?;
     if args.window_periods == 0 {
         return Err(CliError::flag("--window-periods", "at least 1", "0"));
@@ -299,16 +365,25 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         check_output_path("--evaluations", p)?;
     }
     let objective = objective(args, &bounds)?;
-    let (excitation, amplitude_deg) = args.waves.build()?;
-    let period = excitation.period();
-    let span = (args.transient_periods + args.window_periods) as f64 * period;
+    let sea = sea(args)?;
+    let (excitation, amplitude_deg) = match sea.first() {
+        Some(first) => (first.state().excitation, [0.0, first.amplitude_deg, 0.0]),
+        None => args.waves.build()?,
+    };
+    let periods: Vec<f64> = match sea.is_empty() {
+        true => vec![excitation.period()],
+        false => sea.iter().map(|c| c.period_s).collect(),
+    };
     let max = gyro_engine::integrate::Options::default().max_steps;
-    budget::run_span(
-        "--period with --transient-periods and --window-periods",
-        span,
-        period,
-        max,
-    )?;
+    for period in periods {
+        let span = (args.transient_periods + args.window_periods) as f64 * period;
+        budget::run_span(
+            "--period (or a --sea case) with --transient-periods and --window-periods",
+            span,
+            period,
+            max,
+        )?;
+    }
     let read = args.spec.read()?;
     let loaded = read.clone().one_coordinate(args.spec.model)?;
     let control = control.or(Control::from_spec(loaded.gimbal.control.as_ref()));
@@ -326,7 +401,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         window_periods: args.window_periods,
         integrator: Integrator::dop853(rtol, atol),
         objective,
-        sea: Vec::new(),
+        sea: sea.iter().map(SeaCase::state).collect(),
     };
     if matches!(case.pto.control, Control::Coulomb { .. })
         && bounds.iter().any(|b| b.variable == Variable::KPto)
@@ -335,6 +410,18 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
             "--vary: expected no k_pto with --pto-law coulomb (the law has no spring), found k_pto"
                 .to_owned(),
         ));
+    }
+    for (variable, law) in [
+        (Variable::LatchHold, "latching"),
+        (Variable::DeclutchTime, "declutching"),
+    ] {
+        if bounds.iter().any(|b| b.variable == variable) && case.pto.control.name() != law {
+            return Err(CliError::Usage(format!(
+                "--vary: expected {} only with --pto-law {law} (its hold time), found --pto-law {}",
+                variable.name(),
+                case.pto.control.name()
+            )));
+        }
     }
     if matches!(objective, Objective::Margin { .. }) && !case.pto.is_damper() {
         return Err(CliError::Usage(format!(
@@ -383,6 +470,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
             ..OptimizeOptions::default()
         },
         amplitude_deg,
+        sea,
     })
 }
 
@@ -405,8 +493,14 @@ impl Prepared {
 struct OptimizeJson<'a> {
     model: &'static str,
     spec: &'a str,
-    amplitude_deg: [f64; 3],
-    period_s: f64,
+    /// The harmonic case (absent with a sea).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    amplitude_deg: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    period_s: Option<f64>,
+    /// The sea's weighted cases (with `--sea`).
+    #[serde(skip_serializing_if = "<[SeaCase]>::is_empty")]
+    sea: &'a [SeaCase],
     objective: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     margin_delta: Option<f64>,
@@ -445,8 +539,9 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
     OptimizeJson {
         model: p.case.kind.name(),
         spec: &p.case.origin,
-        amplitude_deg: p.amplitude_deg,
-        period_s: p.case.excitation.period(),
+        amplitude_deg: p.sea.is_empty().then_some(p.amplitude_deg),
+        period_s: p.sea.is_empty().then(|| p.case.excitation.period()),
+        sea: &p.sea,
         objective: p.case.objective.name(),
         margin_delta: match p.case.objective {
             Objective::Margin { delta } => Some(delta),
@@ -477,6 +572,11 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
 pub fn json(args: &OptimizeArgs) -> Result<String, CliError> {
     let p = prepare(args)?;
     let r = p.run()?;
+    if let Some(why) = &r.failed {
+        return Err(CliError::Run(format!(
+            "optimize: the search stopped: {why}"
+        )));
+    }
     super::study::to_json("optimize", &report_json(&p, &r))
 }
 
@@ -494,17 +594,24 @@ pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
         None => None,
     };
     let r = p.run()?;
+    let written = args.evaluations.as_deref().map(|p| p.display().to_string());
     if let Some(temp) = evaluations {
         write_evaluations(temp, &r)?;
         if args.report.notes() {
             eprintln!(
                 "wrote {} evaluations to {}",
                 r.evaluations.len(),
-                args.evaluations
-                    .as_deref()
-                    .map_or("", |p| p.to_str().unwrap_or(""))
+                written.as_deref().unwrap_or("")
             );
         }
+    }
+    if let Some(why) = &r.failed {
+        let kept = written.map_or(String::new(), |w| {
+            format!(" (its {} evaluations are in {w})", r.evaluations.len())
+        });
+        return Err(CliError::Run(format!(
+            "optimize: the search stopped: {why}{kept}"
+        )));
     }
     if args.report.json {
         emit_json("optimize", &report_json(&p, &r))
@@ -563,12 +670,19 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             point(&r.optimum),
             power(r.mean_power_w)
         ),
-        format!(
-            "  case        {} model, roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s, PTO law {}",
-            p.case.kind.name(),
-            sig(p.case.excitation.period(), 6),
-            law_name(p)
-        ),
+        match p.sea.len() {
+            0 => format!(
+                "  case        {} model, roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s, PTO law {}",
+                p.case.kind.name(),
+                sig(p.case.excitation.period(), 6),
+                law_name(p)
+            ),
+            n => format!(
+                "  sea         {} model, {n} weighted cases of pitch (Σ p_i P_i / Σ p_i), PTO law {}",
+                p.case.kind.name(),
+                law_name(p)
+            ),
+        },
         format!(
             "  search      Nelder–Mead from {}: {} iterations, {} evaluations ({})",
             point(&r.start),

@@ -29,7 +29,7 @@ pub enum LawArg {
 }
 
 /// The PTO's torque law.
-#[derive(Debug, Args, Default)]
+#[derive(Clone, Debug, Args, Default)]
 pub struct PtoLawArgs {
     /// The PTO torque law [default: the spec's, else damper] (docs/pto.md).
     #[arg(long, value_enum)]

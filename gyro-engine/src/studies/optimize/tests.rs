@@ -438,3 +438,59 @@ fn the_latch_hold_variable_sets_the_laws_hold_time() {
     assert_eq!(p2, direct(0.8));
     assert!((p1 / p2 - 1.0).abs() > 1e-3);
 }
+
+/// A point whose run grows without bound (a negative spring stronger than the damping,
+/// here k = −1500 N m/rad with c = 0) has no finite mean power: the state reaches 1e200
+/// and the reactive power −k ε ε̇ overflows. Claim: such an evaluation is a failed run,
+/// not a cost the simplex compares (a non-finite cost once stopped argmin's Nelder–Mead
+/// with "unreachable point", and the evaluations were lost), and the search ends normally;
+/// a start without a finite power is refused.
+#[test]
+fn an_evaluation_without_a_finite_power_is_a_failed_run() {
+    let case = OptimizeCase {
+        transient_periods: 200,
+        window_periods: 4,
+        ..linear_case(Control::Damper.with_stiffness(0.0))
+    };
+    let bounds = [
+        Bound {
+            variable: Variable::CPto,
+            lo: 0.0,
+            hi: 20000.0,
+        },
+        Bound {
+            variable: Variable::KPto,
+            lo: -6000.0,
+            hi: 0.0,
+        },
+    ];
+    let diverging = [0.0, -1500.0];
+    let p = case.mean_power(&bounds, &diverging).unwrap();
+    assert!(!p.is_finite(), "{p}");
+    // The initial simplex's k vertex is a quarter of the range from the start's k = 0.
+    let r = optimize(
+        &case,
+        &bounds,
+        Some(&[0.0, 0.0]),
+        &OptimizeOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(r.failed, None);
+    let e = r.evaluations.iter().find(|e| e.x == diverging).unwrap();
+    assert_eq!(e.mean_power_w, None);
+    assert!(
+        e.error.as_deref().unwrap().starts_with("mean power"),
+        "{e:?}"
+    );
+    assert!(r.mean_power_w.is_finite() && r.mean_power_w > 0.0, "{r:?}");
+    let err = optimize(
+        &case,
+        &bounds,
+        Some(&diverging),
+        &OptimizeOptions::default(),
+    );
+    assert!(
+        matches!(&err, Err(StudyError::Optimize(m)) if m.contains("starting point")),
+        "{err:?}"
+    );
+}
