@@ -35,17 +35,21 @@ K_BOUNDS = (-20000.0, 20000.0)
 
 
 def methods(margin_delta, c_star):
-    """The margin and reactive searches, as keyword arguments of gyro.optimize, started
-    from the constant optimum c_star: Nelder–Mead from the middle of the bounds can
-    settle on the low-power branch past a fold, where the margin is large and the power
-    small."""
-    start = min(max(c_star, C_BOUNDS[0]), C_BOUNDS[1])
+    """The margin and reactive searches, as keyword arguments of gyro.optimize. The
+    reactive one starts from the constant optimum c_star with no spring; the margin one
+    from 2δ below c_star: Nelder–Mead started at c_star itself, or from the middle of the
+    bounds, can step past a fold onto the low-power branch, where the margin is large and
+    the power small (seen at T = 4 and 5 s, 8°)."""
+    clamp = lambda c: min(max(c, C_BOUNDS[0]), C_BOUNDS[1])
     return {
-        "margin": dict(vary={"c_pto": C_BOUNDS + (start,)}, objective="margin", margin_delta=margin_delta),
+        "margin": dict(
+            vary={"c_pto": C_BOUNDS + (clamp(c_star - 2 * margin_delta),)},
+            objective="margin",
+            margin_delta=margin_delta,
+        ),
         "reactive": dict(
-            vary={"c_pto": C_BOUNDS + (start,), "k_pto": K_BOUNDS + (0.0,)},
+            vary={"c_pto": C_BOUNDS + (clamp(c_star),), "k_pto": K_BOUNDS + (0.0,)},
             pto_law="spring-damper",
-            k_pto=0.0,
         ),
     }
 

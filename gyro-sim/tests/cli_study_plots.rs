@@ -1,5 +1,5 @@
 //! End-to-end tests of `--plot FILE.png` on the study commands (`regime`, `sweep-pto`,
-//! `chirp-map`, `power-map`; docs/cli.md §4–7): a valid PNG of the documented size, no
+//! `chirp-map`, `power-map`, `optimize`; docs/cli.md §4–7, §17): a valid PNG of the documented size, no
 //! temporary file left, with `--json` or without, and bad paths refused with exit 2
 //! before anything runs.
 //!
@@ -22,7 +22,7 @@ struct Study {
     size: (u32, u32),
 }
 
-const STUDIES: [Study; 4] = [
+const STUDIES: [Study; 5] = [
     Study {
         name: "regime",
         args: &[
@@ -86,15 +86,39 @@ const STUDIES: [Study; 4] = [
         ],
         size: (1600, 1200),
     },
+    Study {
+        name: "optimize",
+        args: &[
+            "optimize",
+            "--period",
+            "5",
+            "--vary",
+            "c_pto:500:20000",
+            "--transient-periods",
+            "10",
+            "--window-periods",
+            "4",
+            "--max-iters",
+            "6",
+        ],
+        size: (1600, 1150),
+    },
 ];
 
 /// The same commands with settings that would run for minutes: a bad `--plot` must be
 /// refused before they start.
-const LONG: [&[&str]; 4] = [
+const LONG: [&[&str]; 5] = [
     &["regime", "--period", "5", "--transient-periods", "200000"],
     &["sweep-pto", "--period", "5", "--steps", "2000"],
     &["chirp-map"],
     &["power-map"],
+    &[
+        "optimize",
+        "--vary",
+        "c_pto:0:20000",
+        "--transient-periods",
+        "100000",
+    ],
 ];
 
 /// The PNG signature, and the IHDR chunk's width and height (big-endian, bytes 16..24);
@@ -133,8 +157,14 @@ fn assert_plot(study: &Study, png: &Path) {
 
 #[test]
 fn the_sizes_are_the_plots_own() {
-    use gyro_plot::studies::{chirp_map, power_map, regime, sweep};
-    let sizes = [regime::SIZE, sweep::SIZE, chirp_map::SIZE, power_map::SIZE];
+    use gyro_plot::studies::{chirp_map, optimize, power_map, regime, sweep};
+    let sizes = [
+        regime::SIZE,
+        sweep::SIZE,
+        chirp_map::SIZE,
+        power_map::SIZE,
+        optimize::SIZE,
+    ];
     for (study, size) in STUDIES.iter().zip(sizes) {
         assert_eq!(study.size, size, "{}", study.name);
     }

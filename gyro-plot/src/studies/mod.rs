@@ -1,5 +1,5 @@
 //! The plots of the study commands — `gyro-sim regime`, `sweep-pto`, `chirp-map`,
-//! `power-map`, `attractors`, `basins`, `continuation`, `hydro` and `heading-sweep` with
+//! `power-map`, `attractors`, `basins`, `continuation`, `hydro`, `heading-sweep` and `optimize` with
 //! `--plot FILE.png` (docs/cli.md §4–7, §11–16) — one module per command (`attractors` draws both census
 //! plots), each in two steps as the figures are:
 //!
@@ -18,6 +18,7 @@ pub mod chirp_map;
 pub mod continuation;
 pub mod heading;
 pub mod hydro;
+pub mod optimize;
 pub mod power_map;
 pub mod regime;
 pub mod sweep;

@@ -21,7 +21,10 @@ use super::args::{HarmonicArgs, Num, SpecArgs, damping, num};
 use super::budget;
 use super::pto_law::PtoLawArgs;
 use super::sea::SeaCase;
-use super::study::{ReportArgs, ToleranceArgs, check_output_path, emit, emit_json, power, sig};
+use super::study::{
+    PlotFile, ReportArgs, ToleranceArgs, check_output_path, check_plot, emit, emit_json, power, sig,
+};
+use gyro_plot::studies::{self, Labels};
 
 /// `--objective` choices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -109,6 +112,11 @@ pub struct OptimizeArgs {
     /// under a temporary name renamed when complete.
     #[arg(long, value_name = "FILE.jsonl")]
     pub evaluations: Option<PathBuf>,
+
+    /// Draw the search's convergence into a PNG: every evaluation's power and the best so
+    /// far, each variable's path within its bounds.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
 
     #[command(flatten)]
     pub report: ReportArgs,
@@ -364,6 +372,10 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
     if let Some(p) = &args.evaluations {
         check_output_path("--evaluations", p)?;
     }
+    check_plot(
+        args.plot.as_deref(),
+        &[("--evaluations", args.evaluations.as_deref())],
+    )?;
     let objective = objective(args, &bounds)?;
     let sea = sea(args)?;
     let (excitation, amplitude_deg) = match sea.first() {
@@ -593,7 +605,14 @@ pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
         })?),
         None => None,
     };
+    let plot = PlotFile::claim(args.plot.as_deref())?;
     let r = p.run()?;
+    if let Some(plot) = plot {
+        let data = studies::optimize::compute(&r);
+        plot.write(args.report.notes(), |path| {
+            studies::optimize::render(path, &data, &plot_labels(&p, &r))
+        })?;
+    }
     let written = args.evaluations.as_deref().map(|p| p.display().to_string());
     if let Some(temp) = evaluations {
         write_evaluations(temp, &r)?;
@@ -638,6 +657,42 @@ fn write_evaluations(temp: TempFile, r: &OptimizeReport) -> Result<(), CliError>
     temp.sync(&f).map_err(failed)?;
     drop(f);
     temp.commit().map_err(failed)
+}
+
+/// The convergence plot's title (the case) and subtitle (the search and its outcome).
+fn plot_labels(p: &Prepared, r: &OptimizeReport) -> Labels {
+    let [roll, pitch, yaw] = p.amplitude_deg;
+    let case = match p.sea.len() {
+        0 => format!(
+            "roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s",
+            sig(p.case.excitation.period(), 6)
+        ),
+        n => format!("a sea of {n} weighted cases"),
+    };
+    let optimum = r
+        .variables
+        .iter()
+        .zip(&r.optimum)
+        .map(|(n, v)| format!("{n} = {}", sig(*v, 6)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    Labels {
+        title: format!(
+            "gyro-sim optimize: {} model, {case}, objective {}, PTO law {}",
+            p.case.kind.name(),
+            p.case.objective.name(),
+            law_name(p)
+        ),
+        subtitle: format!(
+            "Nelder–Mead over {}: {} evaluations, {} iterations ({}); optimum {optimum}, \
+             mean power {}",
+            r.variables.join(", "),
+            r.evaluations.len(),
+            r.iterations,
+            r.failed.as_deref().unwrap_or(&r.termination),
+            power(r.mean_power_w)
+        ),
+    }
 }
 
 fn human(p: &Prepared, r: &OptimizeReport) -> String {
