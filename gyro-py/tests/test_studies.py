@@ -108,3 +108,16 @@ def test_optimize_over_a_sea(cli_json, tmp_path):
     assert [c["period_s"] for c in ours["sea"]] == [5, 8]
     with pytest.raises(ValueError, match="^period: expected nothing with sea"):
         gyro.optimize(sea=sea, period=5, **kw)
+
+
+def test_optimize_over_irregular_seeds(cli_json):
+    kw = dict(model="linear", objective="seeds", hs_deg=8, tp=5, seeds=2, kappa=1, vary={"c_pto": (500, 20000)},
+              transient_periods=10, window_periods=8, max_iters=3)
+    ours = gyro.optimize(**kw)
+    theirs = cli_json("optimize", "--model", "linear", "--objective", "seeds", "--hs-deg", "8", "--tp", "5", "--seeds", "2",
+                      "--kappa", "1", "--vary", "c_pto:500:20000", "--transient-periods", "10", "--window-periods", "8",
+                      "--max-iters", "3")
+    assert without_run_details(ours) == without_run_details(theirs)
+    assert ours["spectrum"]["seeds"] == 2
+    with pytest.raises(ValueError, match="^seeds: expected from 2 to 1000"):
+        gyro.optimize(**{**kw, "seeds": 1})

@@ -363,3 +363,89 @@ fn a_varied_parameter_of_the_law_is_not_asked_for_again() {
     args.extend_from_slice(&["--vary", "latch_hold:0.1:1"]);
     assert_usage_error(&run(&args), &args, "--vary", "latch_hold");
 }
+
+#[test]
+fn the_seeds_objective_reports_every_records_power() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("evals.jsonl");
+    let mut args = LINEAR_SEA.to_vec();
+    args.extend_from_slice(&[
+        "--objective",
+        "seeds",
+        "--hs-deg",
+        "8",
+        "--tp",
+        "5",
+        "--seeds",
+        "3",
+        "--kappa",
+        "0.5",
+        "--vary",
+        "c_pto:500:20000",
+        "--max-iters",
+        "4",
+        "--evaluations",
+        s(&file),
+        "--json",
+    ]);
+    let o = run(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+    assert_eq!(v["objective"], "seeds");
+    assert_eq!(v["spectrum"]["seeds"], 3);
+    assert_eq!(v["spectrum"]["first_seed"], 1);
+    assert!(v.get("period_s").is_none(), "{v}");
+    for line in fs::read_to_string(&file).unwrap().lines() {
+        let e: Value = serde_json::from_str(line).unwrap();
+        let p: Vec<f64> = e["seeds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(p.len(), 3);
+        let mean = p.iter().sum::<f64>() / 3.0;
+        let std = (p.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+        let objective = e["mean_power_w"].as_f64().unwrap();
+        assert!((objective - (mean - 0.5 * std)).abs() < 1e-9 * mean, "{e}");
+    }
+    // Its flags only with it, and the harmonic flags not with it.
+    let bad: &[(&[&str], &str, &str)] = &[
+        (&["--hs-deg", "8"], "--hs-deg", "--objective mean-power"),
+        (&["--objective", "seeds", "--tp", "5"], "--hs-deg", "none"),
+        (
+            &[
+                "--objective",
+                "seeds",
+                "--hs-deg",
+                "8",
+                "--tp",
+                "5",
+                "--seeds",
+                "1",
+            ],
+            "--seeds",
+            "1",
+        ),
+        (
+            &[
+                "--objective",
+                "seeds",
+                "--hs-deg",
+                "8",
+                "--tp",
+                "5",
+                "--period",
+                "5",
+            ],
+            "--period",
+            "--objective seeds",
+        ),
+    ];
+    for (extra, flag, value) in bad {
+        let mut a = LINEAR_SEA.to_vec();
+        a.extend_from_slice(&["--vary", "c_pto:500:20000"]);
+        a.extend_from_slice(extra);
+        assert_usage_error(&run(&a), extra, flag, value);
+    }
+}

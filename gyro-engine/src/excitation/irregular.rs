@@ -57,7 +57,7 @@ impl SplitMix64 {
 /// [0, 1)), has amplitude `a_i = √(2 S(ω_i) Δω)` and a uniform random phase φ_i. The jitter
 /// keeps the record from repeating with period 2π/Δω and keeps neighbours at least Δω/2
 /// apart, so the time-average variance converges to Σ a_i²/2 = m0 over long records.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jonswap {
     /// H_s, rad: the pitch "significant height", 4√m0 (approximately).
     pub hs: f64,

@@ -33,7 +33,7 @@ use super::continuation::{
 };
 use super::regime::RegimeOptions;
 use crate::equations::{Equations, Jacobian, ModelKind};
-use crate::excitation::Harmonic;
+use crate::excitation::{Excitation, Harmonic, Irregular, Jonswap};
 use crate::integrate::NoObserver;
 use crate::pto::{Control, Pto, PtoLaw};
 use crate::simulate::{self, Integrator, OneCoordinate, PowerMeter, RunConfig};
@@ -135,6 +135,19 @@ pub enum Objective {
         /// The seed of their quasi-random sequence.
         seed: u64,
     },
+    /// `mean − κ·std` of the window's mean power over irregular pitch records of one
+    /// JONSWAP spectrum, one per seed (`spectrum.seed`, `spectrum.seed + 1`, …): the power
+    /// to count on in a sea state rather than in one record of it. The transient and the
+    /// window are counted in peak periods T_p; the case's harmonic excitation is unused.
+    Seeds {
+        /// The pitch spectrum (its `seed` the first seed).
+        #[serde(skip)]
+        spectrum: Jonswap,
+        /// How many records (≥ 1; the standard deviation needs ≥ 2).
+        seeds: usize,
+        /// κ ≥ 0, the weight of the standard deviation.
+        kappa: f64,
+    },
 }
 
 impl Objective {
@@ -144,6 +157,7 @@ impl Objective {
             Objective::MeanPower => "mean-power",
             Objective::Margin { .. } => "margin",
             Objective::BasinWeighted { .. } => "basin-weighted",
+            Objective::Seeds { .. } => "seeds",
         }
     }
 }
@@ -227,6 +241,10 @@ pub struct Evaluation {
     /// decreasing fraction (`mean_power_w` is then Σ fraction × power).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub attractors: Option<Vec<[f64; 2]>>,
+    /// With `seeds`: each record's mean power, W, by seed (`mean_power_w` is then
+    /// mean − κ·std of them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<Vec<f64>>,
     /// Whether the search asked for a point outside the bounds (then penalised).
     pub clamped: bool,
     /// Why the run failed, if it did.
@@ -299,7 +317,7 @@ impl OptimizeCase {
         let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
             .map_err(|e| StudyError::Optimize(e.to_string()))?;
         if self.sea.is_empty() {
-            return self.window_power(&model, pto, &self.excitation);
+            return self.window_power(&model, pto, &self.excitation, self.excitation.period());
         }
         self.sea_power(&model, pto)
     }
@@ -311,7 +329,7 @@ impl OptimizeCase {
         let powers: Vec<f64> = self
             .sea
             .par_iter()
-            .map(|c| self.window_power(model, pto, &c.excitation))
+            .map(|c| self.window_power(model, pto, &c.excitation, c.excitation.period()))
             .collect::<Result<_, _>>()?;
         let total: f64 = self.sea.iter().map(|c| c.probability).sum();
         let weighted: f64 = self
@@ -331,6 +349,7 @@ impl OptimizeCase {
     pub fn objective_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
         match self.objective {
             Objective::BasinWeighted { .. } => Ok(self.basin_weighted(bounds, x)?.0),
+            Objective::Seeds { .. } => Ok(self.seeds_power(bounds, x)?.0),
             _ => self.mean_power(bounds, x),
         }
     }
@@ -366,6 +385,38 @@ impl OptimizeCase {
             pto.c_pto(0.0),
             &opts,
         )
+    }
+
+    /// The `seeds` objective at `x`: `mean − κ·std` (the sample standard deviation) of
+    /// the window's mean power over the records, and each record's power (the records
+    /// run in parallel). With another objective, the mean power.
+    ///
+    /// # Errors
+    /// The model's, a record's spectrum, or a run.
+    pub fn seeds_power(&self, bounds: &[Bound], x: &[f64]) -> Result<(f64, Vec<f64>), StudyError> {
+        use rayon::prelude::*;
+        let Objective::Seeds {
+            spectrum,
+            seeds,
+            kappa,
+        } = self.objective
+        else {
+            return Ok((self.mean_power(bounds, x)?, Vec::new()));
+        };
+        let (spec, pto) = self.at(bounds, x);
+        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let powers: Vec<f64> = (0..seeds as u64)
+            .into_par_iter()
+            .map(|i| {
+                let record = Irregular::jonswap(Jonswap {
+                    seed: spectrum.seed.wrapping_add(i),
+                    ..spectrum
+                })?;
+                self.window_power(&model, pto, &record, spectrum.tp)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok((mean_less_spread(&powers, kappa), powers))
     }
 
     /// The census's settings of the `basin-weighted` objective (the defaults of
@@ -448,14 +499,15 @@ impl OptimizeCase {
         (spec, pto)
     }
 
-    /// The window's mean power of `model` with `pto` under `excitation`, from rest.
-    fn window_power(
+    /// The window's mean power of `model` with `pto` under `excitation`, from rest, the
+    /// transient and the window counted in `period`s.
+    fn window_power<E: Excitation + Sync>(
         &self,
         model: &Equations,
         pto: Pto,
-        excitation: &Harmonic,
+        excitation: &E,
+        period: f64,
     ) -> Result<f64, StudyError> {
-        let period = excitation.period();
         let settle = self.transient_periods as f64 * period;
         let cfg = RunConfig::new(settle, pto).with_integrator(self.integrator);
         // Every law through the switched driver (one segment unless the law switches; a
@@ -483,6 +535,17 @@ impl OptimizeCase {
     pub fn has_flywheel(&self) -> bool {
         flywheel(&self.spec).is_some()
     }
+}
+
+/// `mean − κ·std` of `powers` (the sample standard deviation, 0 for one value).
+fn mean_less_spread(powers: &[f64], kappa: f64) -> f64 {
+    let n = powers.len() as f64;
+    let mean = powers.iter().sum::<f64>() / n;
+    if powers.len() < 2 {
+        return mean;
+    }
+    let var = powers.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    mean - kappa * var.sqrt()
 }
 
 /// The census of `model` at `c_pto` ([`attractors`]) and its basin-weighted power
@@ -566,7 +629,7 @@ impl Problem<'_> {
             .map(|(b, &v)| b.value_at(v))
             .collect();
         // The window's power and the margin's continuation are independent: in parallel.
-        let mut basins = None;
+        let (mut basins, mut records) = (None, None);
         let result = match self.case.objective {
             Objective::MeanPower => self.case.mean_power(self.bounds, &x).map(|p| (p, None)),
             Objective::Margin { delta } => {
@@ -582,6 +645,10 @@ impl Problem<'_> {
                     (p, None)
                 })
             }
+            Objective::Seeds { .. } => self.case.seeds_power(self.bounds, &x).map(|(p, each)| {
+                records = Some(each);
+                (p, None)
+            }),
         };
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         let index = log.len();
@@ -600,6 +667,7 @@ impl Problem<'_> {
             margin: nearest.map(|m| m.0),
             bifurcation: nearest.map(|m| m.1),
             attractors: basins,
+            seeds: records,
             clamped: outside > 0.0,
             error,
             cost: f64::NAN,

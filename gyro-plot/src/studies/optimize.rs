@@ -152,6 +152,7 @@ mod tests {
             margin: None,
             bifurcation: None,
             attractors: None,
+            seeds: None,
             clamped,
             error: p.is_none().then(|| "failed".to_owned()),
             cost: 0.0,

@@ -150,6 +150,12 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "margin_delta": _NUM,
         "basin_samples": _COUNT,
         "basin_seed": _COUNT,
+        "hs_deg": _NUM,
+        "tp": _NUM,
+        "gamma": _NUM,
+        "seeds": _COUNT,
+        "first_seed": _COUNT,
+        "kappa": _NUM,
         "c_pto": _NUM,
         **_PTO_LAW,
         "transient_periods": _COUNT,
@@ -653,6 +659,12 @@ def optimize(
     margin_delta: Optional[float] = None,
     basin_samples: Optional[int] = None,
     basin_seed: Optional[int] = None,
+    hs_deg: Optional[float] = None,
+    tp: Optional[float] = None,
+    gamma: Optional[float] = None,
+    seeds: Optional[int] = None,
+    first_seed: Optional[int] = None,
+    kappa: Optional[float] = None,
     roll_deg: Optional[float] = None,
     pitch_deg: Optional[float] = None,
     yaw_deg: Optional[float] = None,
@@ -682,7 +694,9 @@ def optimize(
     ``vary``: ``{"c_pto": (0, 20000), "k_pto": (-1e4, 3e4, 0)}`` (bounds and an optional
     start), or the flag's texts ``["c_pto:0:20000"]``. Defaults (None):
     ``objective="mean-power"`` (or ``"margin"`` with ``margin_delta``, or
-    ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``), the law of
+    ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``, or ``"seeds"``, mean −
+    ``kappa``·std over ``seeds`` irregular records of the JONSWAP pitch spectrum of
+    ``hs_deg``, ``tp``, ``gamma``, from ``first_seed``), the law of
     :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
     ``sea``: a scatter diagram (``.csv``, columns ``amplitude_deg,period_s,probability``) or
     a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is

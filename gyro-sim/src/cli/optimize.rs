@@ -37,6 +37,9 @@ pub enum ObjectiveArg {
     /// Σ basin fraction × mean power over the attractors of the `attractors` census at
     /// each point (--basin-samples initial states; the damper law).
     BasinWeighted,
+    /// mean − κ·std of the mean power over --seeds irregular pitch records of the JONSWAP
+    /// spectrum of --hs-deg and --tp (the transient and window in peak periods).
+    Seeds,
 }
 
 /// The flags of `gyro-sim optimize`.
@@ -80,6 +83,32 @@ pub struct OptimizeArgs {
     /// [default: 0, as `attractors --seed`].
     #[arg(long, value_name = "N")]
     pub basin_seed: Option<u64>,
+
+    /// The pitch spectrum's significant amplitude H_s = 4√m0, degrees, > 0 (`--objective
+    /// seeds`, where it is required).
+    #[arg(long, value_name = "DEG", value_parser = num, allow_hyphen_values = true)]
+    pub hs_deg: Option<Num>,
+
+    /// The spectrum's peak period T_p, s (`--objective seeds`, where it is required).
+    #[arg(long, value_name = "T", value_parser = num, allow_hyphen_values = true)]
+    pub tp: Option<Num>,
+
+    /// The spectrum's peak enhancement γ ≥ 1 (`--objective seeds`) [default: 3.3].
+    #[arg(long, value_name = "G", value_parser = num, allow_hyphen_values = true)]
+    pub gamma: Option<Num>,
+
+    /// Irregular records per evaluation, from 2 to 1000 (`--objective seeds`) [default: 8].
+    #[arg(long, value_name = "N")]
+    pub seeds: Option<usize>,
+
+    /// The first record's seed; the others follow it (`--objective seeds`) [default: 1].
+    #[arg(long, value_name = "S")]
+    pub first_seed: Option<u64>,
+
+    /// κ ≥ 0: the objective is mean − κ·std over the records (`--objective seeds`)
+    /// [default: 1].
+    #[arg(long, value_name = "K", value_parser = num, allow_hyphen_values = true)]
+    pub kappa: Option<Num>,
 
     /// c_PTO where it is not varied, N m s/rad, ≥ 0 [default: the spec's pto.damping].
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
@@ -187,7 +216,26 @@ fn objective(args: &OptimizeArgs, bounds: &[Bound]) -> Result<Objective, CliErro
             }
         }
     }
+    if args.objective != ObjectiveArg::Seeds
+        && let Some((flag, _)) = seeds_flags(args).into_iter().find(|f| f.1)
+    {
+        return Err(CliError::flag(
+            flag,
+            "--objective seeds",
+            &format!("--objective {}", objective_name(args.objective)),
+        ));
+    }
     match args.objective {
+        ObjectiveArg::Seeds => {
+            if args.margin_delta.is_some() {
+                return Err(CliError::flag(
+                    "--margin-delta",
+                    "--objective margin",
+                    "--objective seeds",
+                ));
+            }
+            seeds_objective(args)
+        }
         ObjectiveArg::MeanPower => match &args.margin_delta {
             Some(_) => Err(CliError::flag(
                 "--margin-delta",
@@ -262,7 +310,88 @@ fn objective_name(o: ObjectiveArg) -> &'static str {
         ObjectiveArg::MeanPower => "mean-power",
         ObjectiveArg::Margin => "margin",
         ObjectiveArg::BasinWeighted => "basin-weighted",
+        ObjectiveArg::Seeds => "seeds",
     }
+}
+
+/// The flags of `--objective seeds` (each refused without it).
+fn seeds_flags(args: &OptimizeArgs) -> [(&'static str, bool); 6] {
+    [
+        ("--hs-deg", args.hs_deg.is_some()),
+        ("--tp", args.tp.is_some()),
+        ("--gamma", args.gamma.is_some()),
+        ("--seeds", args.seeds.is_some()),
+        ("--first-seed", args.first_seed.is_some()),
+        ("--kappa", args.kappa.is_some()),
+    ]
+}
+
+/// The `seeds` objective of the flags: the spectrum of --hs-deg, --tp and --gamma
+/// (checked by the engine's spectrum, whose message names the field), the records and κ;
+/// the harmonic flags refused.
+fn seeds_objective(args: &OptimizeArgs) -> Result<Objective, CliError> {
+    use gyro_engine::excitation::{Irregular, Jonswap};
+    for flag in ["roll_deg", "pitch_deg", "yaw_deg", "period"] {
+        if super::explicit(flag) {
+            return Err(CliError::Usage(format!(
+                "--{}: expected nothing with --objective seeds (the spectrum of --hs-deg and \
+                 --tp gives the motion), found a value",
+                flag.replace('_', "-")
+            )));
+        }
+    }
+    let required = |flag: &str, n: &Option<Num>| {
+        n.clone().ok_or_else(|| {
+            CliError::Usage(format!(
+                "{flag}: expected a value with --objective seeds, found none"
+            ))
+        })
+    };
+    let hs = required("--hs-deg", &args.hs_deg)?;
+    if !(hs.value.is_finite() && hs.value > 0.0 && hs.value <= 90.0) {
+        return Err(CliError::flag(
+            "--hs-deg",
+            "an amplitude in degrees in (0, 90]",
+            &hs.text,
+        ));
+    }
+    let tp = required("--tp", &args.tp)?;
+    let tp_value = super::budget::period("--tp", tp.value, &tp.text)?;
+    let gamma = match &args.gamma {
+        Some(g) if !(g.value.is_finite() && g.value >= 1.0) => {
+            return Err(CliError::flag("--gamma", "a peak enhancement ≥ 1", &g.text));
+        }
+        Some(g) => g.value,
+        None => 3.3,
+    };
+    let seeds = args.seeds.unwrap_or(8);
+    if !(2..=1000).contains(&seeds) {
+        return Err(CliError::flag(
+            "--seeds",
+            "from 2 to 1000 records",
+            &seeds.to_string(),
+        ));
+    }
+    let kappa = match &args.kappa {
+        Some(k) if !(k.value.is_finite() && k.value >= 0.0) => {
+            return Err(CliError::flag("--kappa", "a weight ≥ 0", &k.text));
+        }
+        Some(k) => k.value,
+        None => 1.0,
+    };
+    let spectrum = Jonswap {
+        hs: hs.value.to_radians(),
+        tp: tp_value,
+        gamma,
+        seed: args.first_seed.unwrap_or(1),
+        ..Jonswap::default()
+    };
+    Irregular::jonswap(spectrum).map_err(|e| CliError::Usage(format!("--hs-deg/--tp: {e}")))?;
+    Ok(Objective::Seeds {
+        spectrum,
+        seeds,
+        kappa,
+    })
 }
 
 /// Everything checked, ready to run.
@@ -382,17 +511,23 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         Some(first) => (first.state().excitation, [0.0, first.amplitude_deg, 0.0]),
         None => args.waves.build()?,
     };
-    let periods: Vec<f64> = match sea.is_empty() {
-        true => vec![excitation.period()],
-        false => sea.iter().map(|c| c.period_s).collect(),
+    let periods: Vec<f64> = match (&objective, sea.is_empty()) {
+        // The transient and window in peak periods, steps at the shortest component's.
+        (Objective::Seeds { spectrum, .. }, _) => vec![spectrum.tp],
+        (_, true) => vec![excitation.period()],
+        (_, false) => sea.iter().map(|c| c.period_s).collect(),
     };
     let max = gyro_engine::integrate::Options::default().max_steps;
     for period in periods {
         let span = (args.transient_periods + args.window_periods) as f64 * period;
+        let shortest = match objective {
+            Objective::Seeds { spectrum, .. } => period / spectrum.omega_max_factor,
+            _ => period,
+        };
         budget::run_span(
-            "--period (or a --sea case) with --transient-periods and --window-periods",
+            "--period (or a --sea case, or --tp) with --transient-periods and --window-periods",
             span,
-            period,
+            shortest,
             max,
         )?;
     }
@@ -513,6 +648,9 @@ struct OptimizeJson<'a> {
     /// The sea's weighted cases (with `--sea`).
     #[serde(skip_serializing_if = "<[SeaCase]>::is_empty")]
     sea: &'a [SeaCase],
+    /// The sea state of `seeds`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    spectrum: Option<SpectrumJson>,
     objective: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     margin_delta: Option<f64>,
@@ -537,6 +675,18 @@ struct OptimizeJson<'a> {
     provenance: &'a gyro_engine::provenance::Provenance,
 }
 
+/// The sea state of `--objective seeds`.
+#[derive(Serialize)]
+struct SpectrumJson {
+    hs_deg: f64,
+    tp_s: f64,
+    gamma: f64,
+    components: usize,
+    first_seed: u64,
+    seeds: usize,
+    kappa: f64,
+}
+
 /// The law the search ran: a varied k_PTO makes the damper a spring–damper.
 fn law_name(p: &Prepared) -> &'static str {
     let control = p.case.pto.control;
@@ -548,12 +698,29 @@ fn law_name(p: &Prepared) -> &'static str {
 }
 
 fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
+    let harmonic = p.sea.is_empty() && !matches!(p.case.objective, Objective::Seeds { .. });
     OptimizeJson {
         model: p.case.kind.name(),
         spec: &p.case.origin,
-        amplitude_deg: p.sea.is_empty().then_some(p.amplitude_deg),
-        period_s: p.sea.is_empty().then(|| p.case.excitation.period()),
+        amplitude_deg: harmonic.then_some(p.amplitude_deg),
+        period_s: harmonic.then(|| p.case.excitation.period()),
         sea: &p.sea,
+        spectrum: match p.case.objective {
+            Objective::Seeds {
+                spectrum,
+                seeds,
+                kappa,
+            } => Some(SpectrumJson {
+                hs_deg: spectrum.hs.to_degrees(),
+                tp_s: spectrum.tp,
+                gamma: spectrum.gamma,
+                components: spectrum.components,
+                first_seed: spectrum.seed,
+                seeds,
+                kappa,
+            }),
+            _ => None,
+        },
         objective: p.case.objective.name(),
         margin_delta: match p.case.objective {
             Objective::Margin { delta } => Some(delta),
@@ -662,12 +829,22 @@ fn write_evaluations(temp: TempFile, r: &OptimizeReport) -> Result<(), CliError>
 /// The convergence plot's title (the case) and subtitle (the search and its outcome).
 fn plot_labels(p: &Prepared, r: &OptimizeReport) -> Labels {
     let [roll, pitch, yaw] = p.amplitude_deg;
-    let case = match p.sea.len() {
-        0 => format!(
+    let case = match (p.sea.len(), p.case.objective) {
+        (
+            _,
+            Objective::Seeds {
+                spectrum, seeds, ..
+            },
+        ) => format!(
+            "{seeds} JONSWAP records of H_s = {}°, T_p = {} s",
+            sig(spectrum.hs.to_degrees(), 6),
+            sig(spectrum.tp, 6)
+        ),
+        (0, _) => format!(
             "roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s",
             sig(p.case.excitation.period(), 6)
         ),
-        n => format!("a sea of {n} weighted cases"),
+        (n, _) => format!("a sea of {n} weighted cases"),
     };
     let optimum = r
         .variables
@@ -717,6 +894,12 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
         (Objective::BasinWeighted { samples, .. }, _) => {
             format!(" (Σ basin fraction × power over the census of {samples} initial states)")
         }
+        (Objective::Seeds { seeds, kappa, .. }, _) => {
+            format!(
+                " (mean − {} std over {seeds} irregular records)",
+                sig(kappa, 4)
+            )
+        }
         (Objective::MeanPower, _) => String::new(),
     };
     let mut lines = vec![
@@ -725,14 +908,22 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             point(&r.optimum),
             power(r.mean_power_w)
         ),
-        match p.sea.len() {
-            0 => format!(
+        match (p.sea.len(), p.case.objective) {
+            (_, Objective::Seeds { spectrum, .. }) => format!(
+                "  sea state   {} model, JONSWAP pitch H_s = {}°, T_p = {} s, γ = {}, PTO law {}",
+                p.case.kind.name(),
+                sig(spectrum.hs.to_degrees(), 6),
+                sig(spectrum.tp, 6),
+                sig(spectrum.gamma, 4),
+                law_name(p)
+            ),
+            (0, _) => format!(
                 "  case        {} model, roll {roll}°, pitch {pitch}°, yaw {yaw}°, T = {} s, PTO law {}",
                 p.case.kind.name(),
                 sig(p.case.excitation.period(), 6),
                 law_name(p)
             ),
-            n => format!(
+            (n, _) => format!(
                 "  sea         {} model, {n} weighted cases of pitch (Σ p_i P_i / Σ p_i), PTO law {}",
                 p.case.kind.name(),
                 law_name(p)

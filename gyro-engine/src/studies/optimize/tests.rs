@@ -494,3 +494,76 @@ fn an_evaluation_without_a_finite_power_is_a_failed_run() {
         "{err:?}"
     );
 }
+
+/// The `seeds` objective on the linear model. Claim: the linear model's response to a sum
+/// of harmonics is the sum of the responses, so a record's mean power over a window long
+/// against 1/Δω is the sum of the components' steady powers
+/// `Σ_k ½ c F_k² / ((R + c)² + X_k²)` (F_k, X_k at ω_k; the cross terms average out, to
+/// a few per cent over 100 peak periods); the objective is mean − κ·std of the records'
+/// powers, each record the run of its own seed.
+#[test]
+fn the_seeds_objective_is_the_records_mean_less_kappa_spreads() {
+    use crate::excitation::{Irregular, Jonswap};
+    let osc = Oscillator::of(&linear_model());
+    let spectrum = Jonswap {
+        hs: 8f64.to_radians(),
+        tp: 5.0,
+        components: 50,
+        seed: 7,
+        ..Jonswap::default()
+    };
+    let objective = |seeds, kappa| Objective::Seeds {
+        spectrum,
+        seeds,
+        kappa,
+    };
+    let case = OptimizeCase {
+        transient_periods: 20,
+        window_periods: 100,
+        objective: objective(3, 1.5),
+        ..linear_case(Control::Damper)
+    };
+    let bounds = [Bound {
+        variable: Variable::CPto,
+        lo: 500.0,
+        hi: 20000.0,
+    }];
+    let c = 5000.0;
+    let (value, powers) = case.seeds_power(&bounds, &[c]).unwrap();
+    assert_eq!(powers.len(), 3);
+    for (i, &p) in powers.iter().enumerate() {
+        let record = Irregular::jonswap(Jonswap {
+            seed: 7 + i as u64,
+            ..spectrum
+        })
+        .unwrap();
+        let sum: f64 = record
+            .components()
+            .map(|(w, a, _)| {
+                let f = osc.torque_amplitude(a, w);
+                let x = osc.reactance(w);
+                0.5 * c * f * f / ((osc.resistance + c).powi(2) + x * x)
+            })
+            .sum();
+        eprintln!("seed {}: {p:.2} W, components' sum {sum:.2} W", 7 + i);
+        assert!((p / sum - 1.0).abs() < 0.03, "{p} vs {sum}");
+        // Each record is its own seed's run.
+        let alone = OptimizeCase {
+            objective: Objective::Seeds {
+                spectrum: Jonswap {
+                    seed: 7 + i as u64,
+                    ..spectrum
+                },
+                seeds: 1,
+                kappa: 1.5,
+            },
+            ..case.clone()
+        };
+        assert_eq!(alone.seeds_power(&bounds, &[c]).unwrap().1, [p]);
+    }
+    let mean = powers.iter().sum::<f64>() / 3.0;
+    let std = (powers.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    assert!(std > 0.0);
+    assert!((value - (mean - 1.5 * std)).abs() <= 1e-9 * mean);
+    assert_eq!(case.objective_power(&bounds, &[c]).unwrap(), value);
+}
