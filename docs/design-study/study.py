@@ -2,7 +2,8 @@
 three ways to choose the PTO at each case of a grid of periods and amplitudes (the
 Fig. 14 grid, thinned):
 
-- ``constant``: the best constant damping c_PTO (objective ``mean-power``);
+- ``constant``: the best constant damping c_PTO (objective ``mean-power``), started from
+  the optimum of the paper's slow ramp (``power-map``);
 - ``margin``: the best constant damping at least ``--margin-delta`` from the nearest
   fold or period doubling of the gyro's periodic orbit (objective ``margin``);
 - ``reactive``: the best spring-damper pair (c_PTO, k_PTO), k_PTO of either sign.
@@ -76,9 +77,21 @@ def one(period, amplitude, method, kw):
     )
 
 
+def ramp_optimum(period, amplitude):
+    """The c_PTO of the largest moving mean power along the paper's slow ramp (what
+    ``power-map`` reports): the constant search's start. From the middle of the bounds
+    Nelder–Mead can stall where the gyro hardly moves from rest (at 4°, c_PTO = 10,000
+    absorbs about 1 W and so does everything near it), while the ramp finds the region of
+    the optimum in one run."""
+    p = gyro.power_map(periods=[period], amplitudes_deg=[amplitude])["points"][0]
+    return min(max(p["optimal_c_pto"], C_BOUNDS[0]), C_BOUNDS[1])
+
+
 def case(period, amplitude, margin_delta):
-    """The three optima of one case: the constant damping first, the others from it."""
-    constant = one(period, amplitude, "constant", dict(vary={"c_pto": C_BOUNDS}))
+    """The three optima of one case: the constant damping first (from the ramp's
+    optimum), the others from it."""
+    start = ramp_optimum(period, amplitude)
+    constant = one(period, amplitude, "constant", dict(vary={"c_pto": C_BOUNDS + (start,)}))
     c_star = constant["optimum"][0] if "optimum" in constant else sum(C_BOUNDS) / 2
     return [constant] + [one(period, amplitude, m, kw) for m, kw in methods(margin_delta, c_star).items()]
 
@@ -107,6 +120,11 @@ def kw(x):
     return f"{x / 1000:.2f}"
 
 
+# Below this constant-damping power (W) the gyro stays in its small oscillation from rest
+# whatever the damping, and a ratio to it says nothing.
+NEGLIGIBLE_W = 100.0
+
+
 def table(results, margin_delta):
     """The markdown table: per case the three optima, their power and worst ±5 % change."""
     lines = [
@@ -124,7 +142,12 @@ def table(results, margin_delta):
             row += [x, kw(r["mean_power_w"])]
             if name == "reactive":
                 c = m.get("constant", {}).get("mean_power_w")
-                row.append(f"{(r['mean_power_w'] / c - 1) * 100:+.1f} %" if c else "")
+                if c is None:
+                    row.append("")
+                elif c < NEGLIGIBLE_W:
+                    row.append(f"(constant {c:.0f} W)")
+                else:
+                    row.append(f"{(r['mean_power_w'] / c - 1) * 100:+.1f} %")
             else:
                 row.append(f"{r['worst_change_5pct'] * 100:+.1f} %")
         lines.append("| " + " | ".join(row) + " |")
@@ -132,8 +155,12 @@ def table(results, margin_delta):
 
 
 def summary(results):
-    """Means over the cases where all three succeeded: what each choice gains or keeps."""
-    rows = [m for m in by_case(results).values() if all("mean_power_w" in m.get(k, {}) for k in ("constant", "margin", "reactive"))]
+    """Means over the cases where all three succeeded and the constant damping absorbs
+    more than NEGLIGIBLE_W: what each choice gains or keeps; and how many cases the margin
+    search kept within 10 % of the constant optimum's power (its robust successes)."""
+    rows = [m for m in by_case(results).values()
+            if all("mean_power_w" in m.get(k, {}) for k in ("constant", "margin", "reactive"))
+            and m["constant"]["mean_power_w"] >= NEGLIGIBLE_W]
     if not rows:
         return {}
     n = len(rows)
@@ -144,6 +171,10 @@ def summary(results):
         margin_worst_change=mean(lambda m: m["margin"]["worst_change_5pct"]),
         margin_power_ratio=mean(lambda m: m["margin"]["mean_power_w"] / m["constant"]["mean_power_w"]),
         reactive_power_ratio=mean(lambda m: m["reactive"]["mean_power_w"] / m["constant"]["mean_power_w"]),
+        margin_kept_power=sum(m["margin"]["mean_power_w"] >= 0.9 * m["constant"]["mean_power_w"] for m in rows),
+        negligible_constant=sum(
+            1 for m in by_case(results).values() if m.get("constant", {}).get("mean_power_w", 1e9) < NEGLIGIBLE_W
+        ),
     )
 
 
@@ -191,13 +222,19 @@ def main():
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
     ap.add_argument("--quick", action="store_true", help="3 periods at 8° only")
     ap.add_argument("--margin-delta", type=float, default=500.0, help="N m s/rad (default 500)")
+    ap.add_argument("--from-json", metavar="STUDY.json", help="redraw the table and figures of an earlier run")
     a = ap.parse_args()
     periods, amplitudes = QUICK if a.quick else (PERIODS, AMPLITUDES)
     t0 = time.perf_counter()
-    results = compute(periods, amplitudes, a.margin_delta)
+    if a.from_json:
+        with open(a.from_json) as f:
+            earlier = json.load(f)
+        results, a.margin_delta, version = earlier["results"], earlier["margin_delta"], earlier["gyro_version"]
+    else:
+        results, version = compute(periods, amplitudes, a.margin_delta), gyro.__version__
     s = summary(results)
     with open(os.path.join(a.out, "study.json"), "w") as f:
-        json.dump(dict(margin_delta=a.margin_delta, gyro_version=gyro.__version__, summary=s, results=results), f, indent=1)
+        json.dump(dict(margin_delta=a.margin_delta, gyro_version=version, summary=s, results=results), f, indent=1)
     with open(os.path.join(a.out, "table.md"), "w") as f:
         f.write(table(results, a.margin_delta))
     draw(results, a.out)
