@@ -16,7 +16,7 @@ variable (``gyro.optimize``'s ``robustness``). Writes ``study.json`` (every resu
     pip install ./gyro-py matplotlib     # once
     python docs/design-study/study.py [--out docs/design-study] [--quick]
 
-Runs on 2 threads (gyro releases the GIL); about 10 minutes on a 2-core machine.
+Runs on 2 threads (gyro releases the GIL); about 6 minutes on a 2-core machine.
 """
 
 import argparse
