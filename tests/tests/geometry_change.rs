@@ -23,6 +23,9 @@ mod model {
 mod equations {
     pub use gyro_engine::equations::*;
 }
+mod series {
+    pub use gyro_engine::series::*;
+}
 #[rustfmt::skip]
 #[allow(dead_code)]
 mod generated;

@@ -17,7 +17,7 @@ fn generate_default() -> Vec<GeneratedFile> {
 fn regenerating_into_a_temporary_directory_reproduces_the_checked_in_files() {
     let dir = tempfile::tempdir().unwrap();
     let files = generate_default();
-    assert_eq!(files.len(), 5);
+    assert_eq!(files.len(), 6);
     for f in &files {
         std::fs::write(dir.path().join(&f.name), &f.contents).unwrap();
     }
