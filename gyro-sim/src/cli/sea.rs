@@ -50,9 +50,11 @@ pub fn read(path: &Path) -> Result<Vec<SeaCase>, CliError> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::Usage(format!("--sea: cannot read {shown}: {e}")))?;
+    // A byte-order mark, as spreadsheet programs write, is not part of the header.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let cases = match path.extension().and_then(|e| e.to_str()) {
-        Some("csv") => from_csv(&shown, &text)?,
-        Some("json") => from_json(&shown, &text)?,
+        Some("csv") => from_csv(&shown, text)?,
+        Some("json") => from_json(&shown, text)?,
         _ => {
             return Err(CliError::flag(
                 "--sea",
@@ -215,7 +217,8 @@ mod tests {
 
     #[test]
     fn a_scatter_diagram_reads_in_any_column_order() {
-        let text = "# T = 5 and 8 s\nperiod_s, probability,amplitude_deg\n5,0.7,8\n\n8, 0.3, 5\n";
+        let text =
+            "# T = 5 and 8 s\r\nperiod_s, probability,amplitude_deg\r\n5,0.7,8\n\n8, 0.3, 5\n";
         let cases = from_csv("s.csv", text).unwrap();
         assert_eq!(
             cases,
@@ -232,6 +235,17 @@ mod tests {
                 }
             ]
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_header() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.csv");
+        std::fs::write(&path, "\u{feff}amplitude_deg,period_s,probability\n8,5,1\n").unwrap();
+        assert_eq!(read(&path).unwrap().len(), 1);
+        let bad = dir.path().join("s.txt");
+        std::fs::write(&bad, "").unwrap();
+        assert!(matches!(read(&bad), Err(CliError::Usage(m)) if m.starts_with("--sea: expected")));
     }
 
     #[test]
