@@ -232,24 +232,43 @@ pub fn at_order_0(k: usize, v: f64) -> f64 {
     if k == 0 { v } else { 0.0 }
 }
 
+/// `Σ_i a_i b_{n−1−i}` over two slices of one length n (the reversed dot product every
+/// recurrence below is made of), in four interleaved partial sums: the serial chain of
+/// one sum was the series programs' bottleneck (each addition waiting for the last; 55 %
+/// of a Taylor run's time), and the slices have no bounds checks left inside.
+#[inline(always)]
+pub fn dot_reversed(a: &[f64], b: &[f64]) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    // Four named sums (no array indexed at run time, so they stay in registers).
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.rchunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        s0 += x[0] * y[3];
+        s1 += x[1] * y[2];
+        s2 += x[2] * y[1];
+        s3 += x[3] * y[0];
+    }
+    let mut tail = 0.0;
+    for (x, y) in ca.remainder().iter().zip(cb.remainder().iter().rev()) {
+        tail += x * y;
+    }
+    ((s0 + s1) + (s2 + s3)) + tail
+}
+
 /// Order k of `a·b`: `Σ_{j=0..k} a_j b_{k−j}`.
 #[inline(always)]
 pub fn cauchy(a: &Coefficients, b: &Coefficients, k: usize) -> f64 {
-    let mut s = 0.0;
-    for j in 0..=k {
-        s += a[j] * b[k - j];
-    }
-    s
+    dot_reversed(&a[..=k], &b[..=k])
 }
 
 /// Order k of `a²`, by the symmetric half of the Cauchy sum.
 #[inline(always)]
 pub fn square(a: &Coefficients, k: usize) -> f64 {
-    let mut s = 0.0;
-    for j in 0..k.div_ceil(2) {
-        s += a[j] * a[k - j];
-    }
-    s *= 2.0;
+    let h = k.div_ceil(2);
+    let mut s = 2.0 * dot_reversed(&a[..h], &a[k + 1 - h..=k]);
     if k.is_multiple_of(2) {
         s += a[k / 2] * a[k / 2];
     }
@@ -259,11 +278,7 @@ pub fn square(a: &Coefficients, k: usize) -> f64 {
 /// Order k of `q = n/d` given `q_0…q_{k−1}`: `(n_k − Σ_{j<k} q_j d_{k−j}) / d_0`.
 #[inline(always)]
 pub fn quotient(n: &Coefficients, d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
-    let mut s = n[k];
-    for j in 0..k {
-        s -= q[j] * d[k - j];
-    }
-    s / d[0]
+    (n[k] - dot_reversed(&q[..k], &d[1..=k])) / d[0]
 }
 
 /// Order k of `q = 1/d` given `q_0…q_{k−1}`.
@@ -272,11 +287,7 @@ pub fn reciprocal(d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
     if k == 0 {
         return 1.0 / d[0];
     }
-    let mut s = 0.0;
-    for j in 0..k {
-        s -= q[j] * d[k - j];
-    }
-    s / d[0]
+    -dot_reversed(&q[..k], &d[1..=k]) / d[0]
 }
 
 /// Order k of the pair `(sin a, cos a)` in slots `s` and `c`, from slot `a`:
@@ -294,15 +305,48 @@ pub fn sin_cos(slots: &mut [Coefficients], a: usize, s: usize, c: usize, k: usiz
     slots[c][k] = cs;
 }
 
-/// Order k ≥ 1 of `(sin a, cos a)` from the orders below.
+/// Order k ≥ 1 of `(sin a, cos a)` from the orders below: both weighted sums in one
+/// pass, four partial sums each (as [`dot_reversed`]).
 #[inline(always)]
 pub fn sin_cos_order(a: &[f64], s: &[f64], c: &[f64], k: usize) -> (f64, f64) {
-    let (mut ss, mut cc) = (0.0, 0.0);
-    for j in 1..=k {
-        let ja = j as f64 * a[j];
-        ss += ja * c[k - j];
-        cc += ja * s[k - j];
+    // a[i] is a_{i+1} (weight i + 1), paired with s[k−1−i] and c[k−1−i].
+    let (a, s, c) = (&a[1..=k], &s[..k], &c[..k]);
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    let (mut c0, mut c1, mut c2, mut c3) = (0.0, 0.0, 0.0, 0.0);
+    let mut ca = a.chunks_exact(4);
+    let mut cs = s.rchunks_exact(4);
+    let mut cc = c.rchunks_exact(4);
+    let mut w = 1.0;
+    for ((x, ys), yc) in (&mut ca).zip(&mut cs).zip(&mut cc) {
+        let (j0, j1, j2, j3) = (
+            w * x[0],
+            (w + 1.0) * x[1],
+            (w + 2.0) * x[2],
+            (w + 3.0) * x[3],
+        );
+        s0 += j0 * yc[3];
+        s1 += j1 * yc[2];
+        s2 += j2 * yc[1];
+        s3 += j3 * yc[0];
+        c0 += j0 * ys[3];
+        c1 += j1 * ys[2];
+        c2 += j2 * ys[1];
+        c3 += j3 * ys[0];
+        w += 4.0;
     }
+    let (mut st, mut ct) = (0.0, 0.0);
+    let rest = ca.remainder().iter();
+    for ((x, ys), yc) in rest
+        .zip(cs.remainder().iter().rev())
+        .zip(cc.remainder().iter().rev())
+    {
+        let j = w * x;
+        st += j * yc;
+        ct += j * ys;
+        w += 1.0;
+    }
+    let ss = ((s0 + s1) + (s2 + s3)) + st;
+    let cc = ((c0 + c1) + (c2 + c3)) + ct;
     let inv = 1.0 / k as f64;
     (ss * inv, -cc * inv)
 }
@@ -369,6 +413,23 @@ mod tests {
             assert!((slots[2][k] - scale * phase.cos()).abs() < 1e-13 * scale.max(1e-3));
         }
     }
+    /// The four-sum reversed dot product equals the plain sum (to rounding) at every
+    /// length a recurrence uses, remainders of 0 to 3 included.
+    #[test]
+    fn dot_reversed_is_the_reversed_sum() {
+        let a: Vec<f64> = (0..=MAX_ORDER).map(|i| 1.0 + 0.37 * i as f64).collect();
+        let b: Vec<f64> = (0..=MAX_ORDER).map(|i| (0.5 * i as f64).cos()).collect();
+        for n in 0..=MAX_ORDER + 1 {
+            let plain: f64 = (0..n).map(|i| a[i] * b[n - 1 - i]).sum();
+            let size: f64 = (0..n).map(|i| (a[i] * b[n - 1 - i]).abs()).sum();
+            let got = dot_reversed(&a[..n], &b[..n]);
+            assert!(
+                (got - plain).abs() <= 4.0 * f64::EPSILON * size,
+                "n = {n}: {got} vs {plain}"
+            );
+        }
+    }
+
     /// Random inputs as quadratics in τ: slot i is `p[i][0] + p[i][1] τ + p[i][2] τ²`.
     fn random_inputs(rng: &mut crate::integrate::test_problems::Lcg) -> [[f64; 3]; INPUTS] {
         std::array::from_fn(|i| {

@@ -34,6 +34,13 @@ fn cosine_series(
     let (mut cos, mut sin) = ([0.0; ANGLE_ORDERS], [0.0; ANGLE_ORDERS]);
     cos_sin_of(phase, degree, order + 2, &mut cos, &mut sin);
     for (axis, &a) in amplitude.iter().enumerate() {
+        if a == 0.0 {
+            // A still axis (roll and yaw of a pitch chirp): its series are zeros.
+            for series in [&mut out.angle, &mut out.rate, &mut out.accel] {
+                series[axis][..=order].fill(0.0);
+            }
+            continue;
+        }
         let angle: [f64; ANGLE_ORDERS] = std::array::from_fn(|k| a * cos[k]);
         out.set_axis(axis, &angle, order);
     }
