@@ -297,6 +297,9 @@ mod tests {
         };
         let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 5.0).unwrap();
         let one = Equations::new(&Spec::default_spec(), "default", ModelKind::Full).unwrap();
+        // The tree runs DOP853; so does the one-gimbal reference (without series it does
+        // not take the Taylor method, whose ε̄ is 1.3e-9 from DOP853's here).
+        let one = crate::studies::taylor_tests::WithoutSeries(&one);
         let expected = regime(&one, None, &waves, 4000.0, &opts).unwrap();
         let model = twin_gyro::Model::new(&twin_gyro::Params::BAKED);
         for k in 0..2 {

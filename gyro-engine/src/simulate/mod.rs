@@ -97,6 +97,33 @@ impl Integrator {
     }
 }
 
+/// The integrator a study runs its cases with, at tolerances `rtol`, `atol`: the Taylor
+/// method where the case has series — a model with generated series code (the
+/// specialised full model of a one-coordinate structure), an excitation with its own
+/// (harmonic, chirp, irregular), the damper PTO law, tolerances in (0, 1) — and DOP853
+/// otherwise. On the paper's workloads the Taylor method is the faster of the two at the
+/// same tolerance (README, "Our Taylor method against heyoka") and agrees with DOP853
+/// to the tolerances the studies' tests state (studies/taylor_tests.rs).
+pub fn study_integrator<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
+    model: Option<&M>,
+    excitation: &E,
+    pto: &Pto,
+    rtol: f64,
+    atol: f64,
+) -> Integrator {
+    let series = model.is_some_and(|m| m.series().is_some())
+        && pto.is_damper()
+        && excitation
+            .series(0.0, 2, &mut crate::series::MotionSeries::default())
+            .is_some();
+    let in_range = |v: f64| v > 0.0 && v < 1.0;
+    if series && in_range(rtol) && in_range(atol) {
+        Integrator::Taylor(Taylor::new(rtol, atol))
+    } else {
+        Integrator::dop853(rtol, atol)
+    }
+}
+
 impl Solver for Integrator {
     fn name(&self) -> &'static str {
         match self {

@@ -39,7 +39,7 @@ use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{Complex, Shooting, flow, shoot};
 use crate::pto::PtoLaw;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 
 /// Settings of a census.
@@ -348,7 +348,13 @@ fn converge<M: EquationOfMotion + Sync + ?Sized>(
                 t_end: t + extra,
                 y0: y,
                 pto: PtoLaw::Constant(c_pto).into(),
-                integrator: Integrator::Dop853(Options::with_tolerances(1e-10, 1e-10)),
+                integrator: study_integrator(
+                    Some(model),
+                    excitation,
+                    &PtoLaw::Constant(c_pto).into(),
+                    1e-10,
+                    1e-10,
+                ),
             };
             y = crate::simulate::run(model, excitation, &cfg, &mut ())?.y;
             t += extra;
@@ -605,12 +611,17 @@ mod tests {
     /// ε̇_m cycles differ by 0.8 %, more than the 0.5 % rule, and a census of the windows
     /// alone calls them two attractors. Converged by shooting, they are one: its cycle
     /// within 1e-6, its multipliers inside the unit circle, the largest near
-    /// e^{λ·4T} = 0.89 (λ₁ over 200 periods agrees with it to 1e-3 /s).
+    /// e^{λ·4T} = 0.89 (λ₁ over 200 periods agrees with it to 1e-3 /s). The two starts
+    /// were found with DOP853 and are run with it: under the Taylor method the second
+    /// one, near a basin boundary, ends on another period-4 orbit with the same
+    /// multipliers to 7 digits (a mirror image), a second attractor.
     #[test]
     fn a_slowly_converging_orbit_is_one_attractor_once_shot() {
         use crate::equations::{Equations, ModelKind};
+        use crate::studies::taylor_tests::WithoutSeries;
         let spec = model_spec::Spec::default_spec();
         let model = Equations::new(&spec, "default", ModelKind::Full).unwrap();
+        let model = WithoutSeries(&model);
         let jac = Jacobian::new(&spec, "default").unwrap();
         let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 1.0 / 0.3).unwrap();
         let states = [

@@ -9,9 +9,9 @@ use crate::analysis::{
     boundaries_by_cycles,
 };
 use crate::excitation::{Chirp, Direction, Excitation, Sweep};
-use crate::integrate::{Options, Step};
+use crate::integrate::Step;
 use crate::pto::PtoLaw;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 
 /// Settings of a chirp study.
@@ -118,9 +118,8 @@ pub fn chirp_response<R: OneCoordinate + ?Sized>(
         opts.sweep,
     )?;
     let pto = PtoLaw::Constant(opts.c_pto);
-    let cfg = RunConfig::new(opts.duration, pto).with_integrator(Integrator::Dop853(
-        Options::with_tolerances(opts.rtol, opts.atol),
-    ));
+    let integrator = study_integrator(model.equation(), &chirp, &pto.into(), opts.rtol, opts.atol);
+    let cfg = RunConfig::new(opts.duration, pto).with_integrator(integrator);
     let marks = chirp.pitch_maxima(0.0, opts.duration);
     let bounds = boundaries_by_cycles(&marks, opts.window_cycles);
     let c = opts.c_pto;

@@ -20,6 +20,9 @@ pub mod power_map;
 pub mod regime;
 pub mod sweep;
 
+#[cfg(test)]
+pub(crate) mod taylor_tests;
+
 use crate::integrate::IntegrateError;
 
 pub use attractors::{

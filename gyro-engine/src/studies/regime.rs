@@ -13,9 +13,9 @@ use crate::analysis::{
 };
 use crate::equations::Jacobian;
 use crate::excitation::{Excitation, Harmonic};
-use crate::integrate::{Options, State, Step};
+use crate::integrate::{State, Step};
 use crate::pto::PtoLaw;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::{Deserialize, Serialize};
 
 /// Forcing periods of the Lyapunov run that are not averaged: the tangent vector starts
@@ -158,11 +158,16 @@ pub fn steady_state<R: OneCoordinate + ?Sized>(
     let t0 = excitation.pitch_maximum(n0);
     let t1 = excitation.pitch_maximum(n0 + opts.window_periods as i64);
     let pto = PtoLaw::Constant(c_pto);
+    let integrator = study_integrator(
+        model.equation(),
+        excitation,
+        &pto.into(),
+        opts.rtol,
+        opts.atol,
+    );
     let cfg = RunConfig::new(t1, pto)
         .with_initial_state(opts.y0)
-        .with_integrator(Integrator::Dop853(Options::with_tolerances(
-            opts.rtol, opts.atol,
-        )));
+        .with_integrator(integrator);
     let mut windows = WindowAnalyzer::for_excitation(excitation, vec![t0, t1], |_| c_pto);
     let mut strobe = StroboscopicSampler::from_excitation(excitation, t0, t1);
     let mut start_state = opts.y0;

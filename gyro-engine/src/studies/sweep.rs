@@ -9,9 +9,9 @@ use crate::analysis::{
 };
 use crate::equations::Jacobian;
 use crate::excitation::{Excitation, Harmonic};
-use crate::integrate::{Options, Step};
+use crate::integrate::Step;
 use crate::pto::PtoLaw;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 
 /// The best of a sweep.
@@ -92,11 +92,16 @@ pub fn ramp_sweep<R: OneCoordinate + ?Sized>(
 ) -> Result<RampSweep, StudyError> {
     let duration = ramp_periods as f64 * excitation.period();
     let law = PtoLaw::Ramp { c0, c1, duration };
+    let integrator = study_integrator(
+        model.equation(),
+        excitation,
+        &law.into(),
+        opts.rtol,
+        opts.atol,
+    );
     let cfg = RunConfig::new(duration, law)
         .with_initial_state(opts.y0)
-        .with_integrator(Integrator::Dop853(Options::with_tolerances(
-            opts.rtol, opts.atol,
-        )));
+        .with_integrator(integrator);
     let marks = excitation.pitch_maxima(0.0, duration);
     let mut meter = MovingMeanPower::new(marks.clone(), MovingMeanPower::PAPER_CYCLES);
     let bounds = boundaries_by_cycles(&marks, MovingMeanPower::PAPER_CYCLES);

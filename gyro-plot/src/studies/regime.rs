@@ -23,9 +23,9 @@ use crate::draw::{self, Area, Axes, BarLabels, DrawResult, Phase, RenderError, S
 use crate::plot::{MinMaxSeries, TIME_BUCKETS};
 use gyro_engine::analysis::{StrobeSample, StroboscopicSampler, WindowAnalyzer, WindowSummary};
 use gyro_engine::excitation::Harmonic;
-use gyro_engine::integrate::{GridSampler, Options, Step};
+use gyro_engine::integrate::{GridSampler, Step};
 use gyro_engine::pto::PtoLaw;
-use gyro_engine::simulate::{Integrator, OneCoordinate, RunConfig};
+use gyro_engine::simulate::{OneCoordinate, RunConfig, study_integrator};
 use gyro_engine::studies::{RegimeOptions, StudyError};
 
 /// The PNG's size, px.
@@ -107,11 +107,19 @@ pub fn compute<M: OneCoordinate + ?Sized>(
     opts: &RegimeOptions,
 ) -> Result<RegimeTrace, StudyError> {
     let (t0, t1) = window(excitation, opts);
-    let cfg = RunConfig::new(t1, PtoLaw::Constant(c_pto))
+    let pto = PtoLaw::Constant(c_pto);
+    // regime's integrator (the Taylor method where the case has series), so that the
+    // window is regime's to the last bit.
+    let integrator = study_integrator(
+        model.equation(),
+        excitation,
+        &pto.into(),
+        opts.rtol,
+        opts.atol,
+    );
+    let cfg = RunConfig::new(t1, pto)
         .with_initial_state(opts.y0)
-        .with_integrator(Integrator::Dop853(Options::with_tolerances(
-            opts.rtol, opts.atol,
-        )));
+        .with_integrator(integrator);
     let mut eps_dot = MinMaxSeries::new(t0, t1, TIME_BUCKETS);
     let mut phase = Last::new(PHASE_POINTS);
     let mut strobe = Last::new(MAX_STROBE);
