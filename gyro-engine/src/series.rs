@@ -146,7 +146,14 @@ pub fn one_coordinate(
         ws.slots.resize(slots, [0.0; MAX_ORDER + 1]);
     }
     let m = &ws.motion;
-    let still = |a: &[Coefficients; 3], axis: usize| a[axis][..=order].iter().all(|&v| v == 0.0);
+    // ±0 everywhere (the sign bit shifted out, the rest OR-ed: no branch per element; a
+    // NaN is not zero).
+    let still = |a: &[Coefficients; 3], axis: usize| {
+        a[axis][..=order]
+            .iter()
+            .fold(0u64, |acc, v| acc | (v.to_bits() << 1))
+            == 0
+    };
     let pitch_only = [0, 2]
         .iter()
         .all(|&axis| still(&m.angle, axis) && still(&m.rate, axis) && still(&m.accel, axis));
@@ -156,7 +163,9 @@ pub fn one_coordinate(
         model.eps_ddot_order
     };
     let c = &mut ws.slots[..];
-    for axis in 0..3 {
+    // The pitch-only program reads no roll or yaw slot (PITCH_ONLY_ZEROS).
+    let axes: &[usize] = if pitch_only { &[1] } else { &[0, 1, 2] };
+    for &axis in axes {
         c[ANGLE + axis][..=order].copy_from_slice(&ws.motion.angle[axis][..=order]);
         c[RATE + axis][..=order].copy_from_slice(&ws.motion.rate[axis][..=order]);
         c[ACCEL + axis][..=order].copy_from_slice(&ws.motion.accel[axis][..=order]);
@@ -358,6 +367,21 @@ pub fn cos_sin_of(phase: &[f64], degree: usize, order: usize, cos: &mut [f64], s
     let (s0, c0) = phase[0].sin_cos();
     sin[0] = s0;
     cos[0] = c0;
+    if degree <= 2 {
+        // A harmonic's or a frequency sweep's phase: two terms at most, unrolled.
+        let (p1, p2) = (phase[1], if degree == 2 { 2.0 * phase[2] } else { 0.0 });
+        let (cos, sin) = (&mut cos[..=order], &mut sin[..=order]);
+        let (mut c1, mut s1, mut c2, mut s2) = (c0, s0, 0.0, 0.0);
+        for k in 1..=order {
+            let inv = 1.0 / k as f64;
+            let sk = (p1 * c1 + p2 * c2) * inv;
+            let ck = -(p1 * s1 + p2 * s2) * inv;
+            sin[k] = sk;
+            cos[k] = ck;
+            (c2, s2, c1, s1) = (c1, s1, ck, sk);
+        }
+        return;
+    }
     for k in 1..=order {
         let (mut ss, mut cc) = (0.0, 0.0);
         for j in 1..=k.min(degree) {
