@@ -100,10 +100,10 @@ def test_the_maps_as_xarray():
 def test_optimize_over_a_sea(cli_json, tmp_path):
     sea = tmp_path / "sea.csv"
     sea.write_text("amplitude_deg,period_s,probability\n8,5,0.7\n5,8,0.3\n")
-    kw = dict(model="linear", vary={"c_pto": (500, 20000)}, transient_periods=20, window_periods=4, max_iters=10)
+    kw = dict(model="linear", vary={"c_pto": (500, 20000)}, transient_periods=20, window_periods=4, max_iters=10, scan=2)
     ours = gyro.optimize(sea=sea, **kw)
     theirs = cli_json("optimize", "--model", "linear", "--sea", str(sea), "--vary", "c_pto:500:20000",
-                      "--transient-periods", "20", "--window-periods", "4", "--max-iters", "10")
+                      "--transient-periods", "20", "--window-periods", "4", "--max-iters", "10", "--scan", "2")
     assert without_run_details(ours) == without_run_details(theirs)
     assert [c["period_s"] for c in ours["sea"]] == [5, 8]
     with pytest.raises(ValueError, match="^period: expected nothing with sea"):

@@ -225,6 +225,12 @@ fn bad_flags_exit_2_naming_them() {
             "--vary",
             "k_pto",
         ),
+        (
+            &["--vary", "c_pto:0:5:2", "--scan", "4"],
+            "--scan",
+            "c_pto:0:5:2",
+        ),
+        (&["--vary", "c_pto:0:5", "--scan", "1001"], "--scan", "1001"),
     ];
     for (extra, flag, value) in cases {
         let mut args = LINEAR.to_vec();

@@ -138,7 +138,7 @@ pub fn grid_states(nx: usize, ny: usize, eps0: (f64, f64), eps_dot0: (f64, f64))
 }
 
 /// The radical inverse of `i` in `base`: the Halton sequence's coordinate.
-fn halton(mut i: u64, base: u64) -> f64 {
+pub(crate) fn halton(mut i: u64, base: u64) -> f64 {
     let (mut f, mut r) = (1.0, 0.0);
     while i > 0 {
         f /= base as f64;

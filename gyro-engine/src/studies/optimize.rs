@@ -209,6 +209,11 @@ pub struct OptimizeOptions {
     pub tolerance: f64,
     /// The relative perturbation of the robustness check (0.05: ± 5 %).
     pub robustness_step: f64,
+    /// Points of the bounds evaluated before the simplex when no start is given (0: none,
+    /// the start is the middle): the middle and `scan` Halton points, the best of them
+    /// the start. Nelder–Mead from the middle can stall on a plateau, where the gyro
+    /// hardly moves and every nearby point absorbs the same few watts.
+    pub scan: usize,
 }
 
 impl Default for OptimizeOptions {
@@ -217,9 +222,13 @@ impl Default for OptimizeOptions {
             max_iters: 200,
             tolerance: 1e-10,
             robustness_step: 0.05,
+            scan: 0,
         }
     }
 }
+
+/// The bases of the scan's Halton points, one per variable (as many as [`Variable::ALL`]).
+const HALTON_BASES: [u64; 6] = [2, 3, 5, 7, 11, 13];
 
 /// One evaluation of the objective.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -619,6 +628,18 @@ struct Problem<'a> {
 }
 
 impl Problem<'_> {
+    /// What the search minimises for a power (`None`: the run failed), the squared
+    /// distance outside the unit box and the nearest bifurcation's signed distance.
+    fn cost_of(&self, power: Option<f64>, outside: f64, margin: Option<f64>) -> f64 {
+        let shortfall = match (self.case.objective, margin) {
+            (Objective::Margin { delta }, Some(d)) => (1.0 - d.abs() / delta).max(0.0),
+            _ => 0.0,
+        };
+        power.map_or(FAILED_COST, |p| -p / self.scale)
+            + OUTSIDE_PENALTY * outside
+            + MARGIN_PENALTY * shortfall * shortfall
+    }
+
     fn evaluate(&self, u: &[f64]) -> (Option<f64>, f64) {
         let clamped: Vec<f64> = u.iter().map(|v| v.clamp(0.0, 1.0)).collect();
         let outside: f64 = u.iter().zip(&clamped).map(|(a, b)| (a - b) * (a - b)).sum();
@@ -672,13 +693,7 @@ impl Problem<'_> {
             error,
             cost: f64::NAN,
         });
-        let shortfall = match (self.case.objective, nearest) {
-            (Objective::Margin { delta }, Some((d, _))) => (1.0 - d.abs() / delta).max(0.0),
-            _ => 0.0,
-        };
-        let cost = power.map_or(FAILED_COST, |p| -p / self.scale)
-            + OUTSIDE_PENALTY * outside
-            + MARGIN_PENALTY * shortfall * shortfall;
+        let cost = self.cost_of(power, outside, nearest.map(|m| m.0));
         if let Some(e) = log.last_mut() {
             e.cost = cost;
         }
@@ -707,9 +722,11 @@ pub fn optimize(
     options: &OptimizeOptions,
 ) -> Result<OptimizeReport, StudyError> {
     let n = bounds.len();
-    let start: Vec<f64> = match start {
-        Some(s) => s.to_vec(),
-        None => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
+    let log = std::sync::Mutex::new(Vec::new());
+    let start: Vec<f64> = match (start, options.scan) {
+        (Some(s), _) => s.to_vec(),
+        (None, 0) => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
+        (None, k) => scan_start(case, bounds, k, &log)?,
     };
     let p0 = case.objective_power(bounds, &start)?;
     if !p0.is_finite() {
@@ -718,7 +735,6 @@ pub fn optimize(
              a finite power to scale the search by; choose another START"
         )));
     }
-    let log = std::sync::Mutex::new(Vec::new());
     let problem = Problem {
         case,
         bounds,
@@ -737,6 +753,10 @@ pub fn optimize(
         let mut v = u0.clone();
         v[i] += if v[i] <= 0.5 { 0.25 } else { -0.25 };
         simplex.push(v);
+    }
+    // The scan's evaluations were costed before the scale was known.
+    for e in log.lock().unwrap_or_else(|e| e.into_inner()).iter_mut() {
+        e.cost = problem.cost_of(e.mean_power_w, 0.0, e.margin);
     }
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(options.tolerance)
@@ -787,6 +807,51 @@ pub fn optimize(
         evaluations,
         robustness,
     })
+}
+
+/// The start of a scanned search: the middle of the bounds and `points` Halton points of
+/// the unit box (bases 2, 3, 5, …, one per variable; the middle not repeated), evaluated in
+/// order and logged; the
+/// one of largest power. Their costs are made again once the scale (that power) is known.
+fn scan_start(
+    case: &OptimizeCase,
+    bounds: &[Bound],
+    points: usize,
+    log: &std::sync::Mutex<Vec<Evaluation>>,
+) -> Result<Vec<f64>, StudyError> {
+    let problem = Problem {
+        case,
+        bounds,
+        scale: 1.0,
+        log,
+    };
+    let middle = vec![0.5; bounds.len()];
+    // (In one variable the first Halton point is the middle itself: not twice.)
+    let halton: Vec<Vec<f64>> = (1u64..)
+        .map(|i| {
+            HALTON_BASES[..bounds.len()]
+                .iter()
+                .map(|&b| super::attractors::halton(i, b))
+                .collect::<Vec<f64>>()
+        })
+        .filter(|u| *u != middle)
+        .take(points)
+        .collect();
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for u in std::iter::once(middle).chain(halton) {
+        if let (Some(p), _) = problem.evaluate(&u)
+            && best.as_ref().is_none_or(|b| p > b.0)
+        {
+            best = Some((p, u));
+        }
+    }
+    let Some((_, u)) = best else {
+        return Err(StudyError::Optimize(format!(
+            "no point of the scan ({} evaluations) had a finite mean power",
+            points + 1
+        )));
+    };
+    Ok(bounds.iter().zip(&u).map(|(b, &v)| b.value_at(v)).collect())
 }
 
 /// The power at `optimum` with each variable in turn × (1 ± step) (the variables in

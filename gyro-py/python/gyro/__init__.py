@@ -160,6 +160,7 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         **_PTO_LAW,
         "transient_periods": _COUNT,
         "window_periods": _COUNT,
+        "scan": _COUNT,
         "max_iters": _COUNT,
         "tolerance": _NUM,
         **_TOLERANCES,
@@ -682,6 +683,7 @@ def optimize(
     mppt_step: Optional[float] = None,
     transient_periods: Optional[int] = None,
     window_periods: Optional[int] = None,
+    scan: Optional[int] = None,
     max_iters: Optional[int] = None,
     tolerance: Optional[float] = None,
     rtol: Optional[float] = None,
@@ -697,7 +699,8 @@ def optimize(
     ``"basin-weighted"`` with ``basin_samples`` and ``basin_seed``, or ``"seeds"``, mean −
     ``kappa``·std over ``seeds`` irregular records of the JONSWAP pitch spectrum of
     ``hs_deg``, ``tp``, ``gamma``, from ``first_seed``), the law of
-    :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``.
+    :func:`simulate`, ``transient_periods=60``, ``window_periods=24``, ``max_iters=200``,
+    ``scan=0`` (N: the middle and N Halton points evaluated first, the best the start).
     ``sea``: a scatter diagram (``.csv``, columns ``amplitude_deg,period_s,probability``) or
     a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is
     then the probability-weighted mean power (docs/pto.md §3).

@@ -234,6 +234,7 @@ def optimize(
     mppt_step: Optional[float] = None,
     transient_periods: Optional[int] = None,
     window_periods: Optional[int] = None,
+    scan: Optional[int] = None,
     max_iters: Optional[int] = None,
     tolerance: Optional[float] = None,
     rtol: Optional[float] = None,

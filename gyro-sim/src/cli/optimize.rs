@@ -125,6 +125,12 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "N", default_value_t = 24)]
     pub window_periods: usize,
 
+    /// Before the simplex, evaluate the middle of the bounds and N Halton points of them,
+    /// and start from the best (0–1000; not with a START in --vary): Nelder–Mead from the
+    /// middle can stall on a plateau where the gyro hardly moves.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub scan: usize,
+
     /// Most Nelder–Mead iterations (≥ 1).
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub max_iters: u64,
@@ -595,6 +601,26 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
             case.origin
         )));
     }
+    if args.scan > 1000 {
+        return Err(CliError::flag(
+            "--scan",
+            "from 0 to 1000 points",
+            &args.scan.to_string(),
+        ));
+    }
+    if args.scan > 0
+        && let Some(text) = args
+            .vary
+            .iter()
+            .zip(&starts)
+            .find_map(|(t, s)| s.map(|_| t))
+    {
+        return Err(CliError::flag(
+            "--scan",
+            "no START in --vary (the scan chooses the start)",
+            &format!("--vary {text}"),
+        ));
+    }
     let start = if starts.iter().any(Option::is_some) {
         Some(
             bounds
@@ -614,6 +640,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         options: OptimizeOptions {
             max_iters: args.max_iters,
             tolerance,
+            scan: args.scan,
             ..OptimizeOptions::default()
         },
         amplitude_deg,

@@ -567,3 +567,52 @@ fn the_seeds_objective_is_the_records_mean_less_kappa_spreads() {
     assert!((value - (mean - 1.5 * std)).abs() <= 1e-9 * mean);
     assert_eq!(case.objective_power(&bounds, &[c]).unwrap(), value);
 }
+
+/// A plateau: the full model at 4°, T = 5 s absorbs a few watts from rest for every
+/// c_PTO near the middle of [0, 20,000] (the gyro hardly moves), so Nelder–Mead from the
+/// middle stalls there. Claim (docs/design-study.md: the best constant damping at 4°,
+/// T = 5 s is 4.02 kW at c_PTO = 2,331, from the slow ramp's start): a scan of the middle
+/// and 8 Halton points starts the search in the optimum's region and finds > 3.5 kW; the
+/// scan's points are the first evaluations, the middle first.
+#[test]
+fn a_scan_starts_the_search_off_a_plateau() {
+    let case = OptimizeCase {
+        kind: ModelKind::Full,
+        excitation: Harmonic::from_degrees([0.0, 4.0, 0.0], 5.0).unwrap(),
+        transient_periods: 30,
+        window_periods: 12,
+        integrator: Integrator::dop853(1e-9, 1e-9),
+        ..linear_case(Control::Damper)
+    };
+    let bounds = [Bound {
+        variable: Variable::CPto,
+        lo: 0.0,
+        hi: 20000.0,
+    }];
+    let opts = |scan| OptimizeOptions {
+        max_iters: 30,
+        scan,
+        ..OptimizeOptions::default()
+    };
+    let plain = optimize(&case, &bounds, None, &opts(0)).unwrap();
+    let scanned = optimize(&case, &bounds, None, &opts(8)).unwrap();
+    eprintln!(
+        "from the middle: {:.1} W at {:.0}; scanned: {:.1} W at {:.0} from {:.0}",
+        plain.mean_power_w,
+        plain.optimum[0],
+        scanned.mean_power_w,
+        scanned.optimum[0],
+        scanned.start[0]
+    );
+    assert!(plain.mean_power_w < 100.0, "{}", plain.mean_power_w);
+    assert!(scanned.mean_power_w > 3500.0, "{}", scanned.mean_power_w);
+    let xs: Vec<f64> = scanned.evaluations[..9].iter().map(|e| e.x[0]).collect();
+    assert_eq!(xs[..4], [10000.0, 5000.0, 15000.0, 2500.0]);
+    // The start is the scan's best point, whose cost is −1 in units of its own power.
+    let best = scanned.evaluations[..9]
+        .iter()
+        .max_by(|a, b| a.mean_power_w.unwrap().total_cmp(&b.mean_power_w.unwrap()))
+        .unwrap();
+    assert_eq!(scanned.start, best.x);
+    assert_eq!(best.cost, -1.0);
+}
