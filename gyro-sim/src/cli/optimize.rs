@@ -337,15 +337,9 @@ fn seeds_flags(args: &OptimizeArgs) -> [(&'static str, bool); 6] {
 /// the harmonic flags refused.
 fn seeds_objective(args: &OptimizeArgs) -> Result<Objective, CliError> {
     use gyro_engine::excitation::{Irregular, Jonswap};
-    for flag in ["roll_deg", "pitch_deg", "yaw_deg", "period"] {
-        if super::explicit(flag) {
-            return Err(CliError::Usage(format!(
-                "--{}: expected nothing with --objective seeds (the spectrum of --hs-deg and \
-                 --tp gives the motion), found a value",
-                flag.replace('_', "-")
-            )));
-        }
-    }
+    refuse_harmonic_flags(
+        "--objective seeds (the spectrum of --hs-deg and --tp gives the motion)",
+    )?;
     let required = |flag: &str, n: &Option<Num>| {
         n.clone().ok_or_else(|| {
             CliError::Usage(format!(
@@ -412,6 +406,20 @@ pub struct Prepared {
     provenance: gyro_engine::provenance::Provenance,
 }
 
+/// A usage error naming the first harmonic flag given explicitly, which `with` replaces.
+fn refuse_harmonic_flags(with: &str) -> Result<(), CliError> {
+    match ["roll_deg", "pitch_deg", "yaw_deg", "period"]
+        .into_iter()
+        .find(|id| super::explicit(id))
+    {
+        Some(id) => Err(CliError::Usage(format!(
+            "--{}: expected nothing with {with}, found a value",
+            id.replace('_', "-")
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// The sea of `--sea` (none without it): only with `mean-power`, and instead of the
 /// harmonic flags. The excitation is then the sea's first case.
 fn sea(args: &OptimizeArgs) -> Result<Vec<SeaCase>, CliError> {
@@ -426,15 +434,7 @@ fn sea(args: &OptimizeArgs) -> Result<Vec<SeaCase>, CliError> {
             &format!("--objective {}", objective_name(args.objective)),
         ));
     }
-    for flag in ["roll_deg", "pitch_deg", "yaw_deg", "period"] {
-        if super::explicit(flag) {
-            return Err(CliError::Usage(format!(
-                "--{}: expected nothing with --sea (its cases give the amplitudes and periods), \
-                 found a value",
-                flag.replace('_', "-")
-            )));
-        }
-    }
+    refuse_harmonic_flags("--sea (its cases give the amplitudes and periods)")?;
     super::sea::read(path)
 }
 

@@ -13,8 +13,8 @@ use gyro_engine::studies::SeaState;
 use serde::{Deserialize, Serialize};
 
 use super::CliError;
-use super::args::MAX_AMPLITUDE_DEG;
-use super::budget::PERIOD_RANGE;
+use super::args::{Num, amplitude_deg};
+use super::budget::period;
 
 /// The most cases a sea may hold (each is a run per evaluation).
 pub const MAX_CASES: usize = 10_000;
@@ -167,31 +167,21 @@ fn too_many(file: &str) -> CliError {
     ))
 }
 
-/// One case's numbers; `at(field)` says where the field is.
+/// One case's numbers, by the checks of the flags they stand for (`--pitch-deg`,
+/// `--period`); `at(field)` says where the field is.
 fn check(case: &SeaCase, at: impl Fn(&str) -> String) -> Result<(), CliError> {
-    let (lo, hi) = PERIOD_RANGE;
-    let bad = |field: &str, expected: String, value: f64| {
-        Err(CliError::Usage(format!(
-            "{}: expected {expected}, found {value}",
-            at(field)
-        )))
+    let num = |value: f64| Num {
+        value,
+        text: value.to_string(),
     };
-    if !(case.amplitude_deg.is_finite() && case.amplitude_deg.abs() <= MAX_AMPLITUDE_DEG) {
-        return bad(
-            "amplitude_deg",
-            format!("an amplitude in degrees, |A| ≤ {MAX_AMPLITUDE_DEG}"),
-            case.amplitude_deg,
-        );
-    }
-    if !(case.period_s.is_finite() && (lo..=hi).contains(&case.period_s)) {
-        return bad(
-            "period_s",
-            format!("a period in seconds from {lo} to {hi}"),
-            case.period_s,
-        );
-    }
+    amplitude_deg(&at("amplitude_deg"), &num(case.amplitude_deg))?;
+    period(&at("period_s"), case.period_s, &case.period_s.to_string())?;
     if !(case.probability.is_finite() && case.probability >= 0.0) {
-        return bad("probability", "a weight ≥ 0".to_owned(), case.probability);
+        return Err(CliError::flag(
+            &at("probability"),
+            "a weight ≥ 0",
+            &case.probability.to_string(),
+        ));
     }
     Ok(())
 }
@@ -292,7 +282,7 @@ mod tests {
         };
         assert_eq!(
             m,
-            "c.json: case 2 (amplitude_deg): expected an amplitude in degrees, |A| ≤ 90, found 95"
+            "c.json: case 2 (amplitude_deg): expected an amplitude in degrees with |A| ≤ 90, found 95"
         );
     }
 
