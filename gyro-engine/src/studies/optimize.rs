@@ -322,9 +322,7 @@ impl OptimizeCase {
     /// # Errors
     /// The model's (a spec the equations cannot take) or the integration's.
     pub fn mean_power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
-        let (spec, pto) = self.at(bounds, x);
-        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
-            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let (model, pto) = self.model_at(bounds, x)?;
         if self.sea.is_empty() {
             return self.window_power(&model, pto, &self.excitation, self.excitation.period());
         }
@@ -412,9 +410,7 @@ impl OptimizeCase {
         else {
             return Ok((self.mean_power(bounds, x)?, Vec::new()));
         };
-        let (spec, pto) = self.at(bounds, x);
-        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
-            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        let (model, pto) = self.model_at(bounds, x)?;
         let powers: Vec<f64> = (0..seeds as u64)
             .into_par_iter()
             .map(|i| {
@@ -486,6 +482,15 @@ impl OptimizeCase {
         let range = ((c - 2.0 * delta).max(0.0), c + 2.0 * delta);
         let bounds = bounding_bifurcations(&model, &jacobian, &case, &settings, range)?;
         Ok(bounds.nearest().map(|b| (b.margin, b.kind)))
+    }
+
+    /// The case's model and PTO at `x` (the spec's numbers changed where a variable
+    /// changes them).
+    fn model_at(&self, bounds: &[Bound], x: &[f64]) -> Result<(Equations, Pto), StudyError> {
+        let (spec, pto) = self.at(bounds, x);
+        let model = Equations::new(spec.as_ref().unwrap_or(&self.spec), &self.origin, self.kind)
+            .map_err(|e| StudyError::Optimize(e.to_string()))?;
+        Ok((model, pto))
     }
 
     /// The spec (when a variable changes it) and the PTO at `x`.
@@ -723,12 +728,16 @@ pub fn optimize(
 ) -> Result<OptimizeReport, StudyError> {
     let n = bounds.len();
     let log = std::sync::Mutex::new(Vec::new());
-    let start: Vec<f64> = match (start, options.scan) {
-        (Some(s), _) => s.to_vec(),
-        (None, 0) => bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect(),
+    // The start and its power (the scan's own evaluation of its best point).
+    let (start, p0) = match (start, options.scan) {
+        (Some(s), _) => (s.to_vec(), case.objective_power(bounds, s)?),
+        (None, 0) => {
+            let middle: Vec<f64> = bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect();
+            let p0 = case.objective_power(bounds, &middle)?;
+            (middle, p0)
+        }
         (None, k) => scan_start(case, bounds, k, &log)?,
     };
-    let p0 = case.objective_power(bounds, &start)?;
     if !p0.is_finite() {
         return Err(StudyError::Optimize(format!(
             "the starting point's mean power is {p0} (its run grows without bound): expected \
@@ -812,13 +821,14 @@ pub fn optimize(
 /// The start of a scanned search: the middle of the bounds and `points` Halton points of
 /// the unit box (bases 2, 3, 5, …, one per variable; the middle not repeated), evaluated in
 /// order and logged; the
-/// one of largest power. Their costs are made again once the scale (that power) is known.
+/// one of largest power, and that power. Their costs are made again once the scale (that
+/// power) is known.
 fn scan_start(
     case: &OptimizeCase,
     bounds: &[Bound],
     points: usize,
     log: &std::sync::Mutex<Vec<Evaluation>>,
-) -> Result<Vec<f64>, StudyError> {
+) -> Result<(Vec<f64>, f64), StudyError> {
     let problem = Problem {
         case,
         bounds,
@@ -845,13 +855,16 @@ fn scan_start(
             best = Some((p, u));
         }
     }
-    let Some((_, u)) = best else {
+    let Some((p, u)) = best else {
         return Err(StudyError::Optimize(format!(
             "no point of the scan ({} evaluations) had a finite mean power",
             points + 1
         )));
     };
-    Ok(bounds.iter().zip(&u).map(|(b, &v)| b.value_at(v)).collect())
+    Ok((
+        bounds.iter().zip(&u).map(|(b, &v)| b.value_at(v)).collect(),
+        p,
+    ))
 }
 
 /// The power at `optimum` with each variable in turn × (1 ± step) (the variables in
