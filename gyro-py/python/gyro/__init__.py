@@ -24,10 +24,32 @@ from __future__ import annotations
 import json as _json
 import numbers as _numbers
 import os as _os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import (
+    TYPE_CHECKING,
+    Annotated,
+    Any,
+    Dict,
+    Iterable,
+    List,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    TypedDict,
+    Union,
+    get_type_hints,
+)
 
 from . import _gyro
 from ._gyro import RunError, Spec, SpecError, __version__
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+    from typing_extensions import Unpack
+
+# What names a spec: a Spec, a path to a spec file, or None for the embedded default.
+_SpecLike = Union[None, Spec, str, "_os.PathLike[str]"]
 
 __all__ = [
     "Spec",
@@ -55,164 +77,192 @@ __all__ = [
 
 _PROG = "gyro-sim"
 
-# The kinds of flag values, and how a Python value becomes the flag's text.
-_NUM, _COUNT, _PAIR, _LIST, _CHOICE, _TEXT, _SWITCH, _NAMED, _STATE, _BOUNDS = range(10)
+# The kinds of flag values: how a Python value becomes the flag's text (`_values`). Each
+# keyword group below is a TypedDict, the keywords' types for a type checker (the
+# functions take `**flags: Unpack[...]`) and, through the kind each `Annotated` carries,
+# the table `_argv` turns keywords into flags with: one definition of each group, as the
+# command line's flag groups (gyro-sim/src/cli/args.rs).
+_NUM, _COUNT, _PAIR, _LIST, _TEXT, _SWITCH, _NAMED, _STATE, _BOUNDS = range(9)
 
-_HARMONIC = {"roll_deg": _NUM, "pitch_deg": _NUM, "yaw_deg": _NUM, "period": _NUM}
-_TREE = {"coordinate": _TEXT, "q0": _NAMED, "wave_moment": _NAMED}
-_TOLERANCES = {"rtol": _NUM, "atol": _NUM}
-_PTO_LAW = {
-    "pto_law": _CHOICE,
-    "k_pto": _NUM,
-    "max_torque": _NUM,
-    "max_power": _NUM,
-    "coulomb_torque": _NUM,
-    "coulomb_rate": _NUM,
-    "latch_hold": _NUM,
-    "declutch_time": _NUM,
-    "mppt_window": _NUM,
-    "mppt_step": _NUM,
-}
-# A hull's waves in metres (`--heading` apart: heading_sweep has `headings`).
-_SEA = {
-    "waves": _CHOICE,
-    "wave_height": _NUM,
-    "hs": _NUM,
-    "tp": _NUM,
-    "gamma": _NUM,
-    "spreading": _NUM,
-    "seed": _COUNT,
-    "components": _COUNT,
-}
-_STEADY = {"transient_periods": _COUNT, "window_periods": _COUNT, "lyapunov_periods": _COUNT}
+_Num = Annotated[Optional[float], _NUM]
+_Count = Annotated[Optional[int], _COUNT]
+_Pair = Annotated[Union[None, str, Tuple[float, float], Sequence[float]], _PAIR]
+_List = Annotated[Union[None, str, float, Sequence[float]], _LIST]
+_Text = Annotated[Optional[str], _TEXT]
+_Switch = Annotated[Optional[bool], _SWITCH]
+_Named = Annotated[Optional[Mapping[str, float]], _NAMED]
+_State = Annotated[Union[None, str, Tuple[float, float], Sequence[float]], _STATE]
+_Bounds = Annotated[Union[str, Sequence[str], Mapping[str, Sequence[float]]], _BOUNDS]
 
+
+class _Model(TypedDict, total=False):
+    model: _Text
+
+
+class _Harmonic(TypedDict, total=False):
+    roll_deg: _Num
+    pitch_deg: _Num
+    yaw_deg: _Num
+    period: _Num
+
+
+class _Tree(TypedDict, total=False):
+    coordinate: _Text
+    q0: _Named
+    wave_moment: _Named
+
+
+class _Tolerances(TypedDict, total=False):
+    rtol: _Num
+    atol: _Num
+
+
+class _PtoLaw(TypedDict, total=False):
+    c_pto: _Num
+    pto_law: _Text
+    k_pto: _Num
+    max_torque: _Num
+    max_power: _Num
+    coulomb_torque: _Num
+    coulomb_rate: _Num
+    latch_hold: _Num
+    declutch_time: _Num
+    mppt_window: _Num
+    mppt_step: _Num
+
+
+class _Sea(TypedDict, total=False):
+    """A hull's waves in metres (`heading` apart: heading_sweep has `headings`)."""
+
+    waves: _Text
+    wave_height: _Num
+    hs: _Num
+    tp: _Num
+    gamma: _Num
+    spreading: _Num
+    seed: _Count
+    components: _Count
+
+
+class _Steady(TypedDict, total=False):
+    transient_periods: _Count
+    window_periods: _Count
+    lyapunov_periods: _Count
+
+
+class _Common(_Model, _Tree, _Tolerances, total=False):
+    pass
+
+
+class _SimulateFlags(_Common, _Harmonic, _PtoLaw, _Sea, total=False):
+    chirp: _Text
+    period_range: _Pair
+    sweep: _Text
+    c_pto_ramp: _Pair
+    duration: _Num
+    dt_out: _Num
+    eps0: _Num
+    eps_dot0: _Num
+    heading: _Num
+    integrator: _Text
+    step: _Num
+    max_steps: _Count
+
+
+class _RegimeFlags(_Common, _Harmonic, _Steady, total=False):
+    c_pto: _Num
+
+
+class _AttractorsFlags(_RegimeFlags, total=False):
+    samples: _Count
+    seed: _Count
+    eps0_range: _Pair
+    eps_dot0_range: _Pair
+
+
+class _ContinuationFlags(_Model, _Harmonic, total=False):
+    param: _Text
+    c_pto: _Num
+    from_state: _State
+    from_largest_basin: _Switch
+    subharmonic: _Count
+    transient_periods: _Count
+    max_branches: _Count
+
+
+class _OptimizeFlags(_Model, _Harmonic, _PtoLaw, _Tolerances, total=False):
+    objective: _Text
+    margin_delta: _Num
+    basin_samples: _Count
+    basin_seed: _Count
+    hs_deg: _Num
+    tp: _Num
+    gamma: _Num
+    seeds: _Count
+    first_seed: _Count
+    kappa: _Num
+    transient_periods: _Count
+    window_periods: _Count
+    scan: _Count
+    max_iters: _Count
+    tolerance: _Num
+
+
+class _HeadingSweepFlags(_Common, _Sea, total=False):
+    headings: _List
+    pitch_deg: _Num
+    period: _Num
+    duration: _Num
+    transient: _Num
+    c_pto: _Num
+
+
+class _SweepPtoFlags(_Common, _Harmonic, _Steady, total=False):
+    c_range: _Pair
+    steps: _Count
+    ramp: _Switch
+    ramp_periods: _Count
+
+
+class _ChirpMapFlags(_Common, total=False):
+    amplitudes_deg: _List
+    direction: _Text
+    period_range: _Pair
+    sweep: _Text
+    duration: _Num
+    window_cycles: _Count
+    c_pto: _Num
+    series: _Switch
+
+
+class _PowerMapFlags(_Common, total=False):
+    periods: _List
+    amplitudes_deg: _List
+    waves: _Text
+    wave_heights: _List
+    heading: _Num
+    c_max: _Num
+    ramp_periods: _Count
+
+
+def _kinds(flags: type) -> Dict[str, int]:
+    """The kind of each keyword of a TypedDict of flags (the `Annotated` metadata)."""
+    hints = get_type_hints(flags, include_extras=True)
+    return {k: h.__metadata__[0] for k, h in hints.items()}
+
+
+# The keywords `_argv` accepts of each command; the required ones (continuation's range,
+# optimize's variables and sea) are the functions' own parameters.
 _FLAGS: Dict[str, Dict[str, int]] = {
-    "simulate": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        "chirp": _CHOICE,
-        "period_range": _PAIR,
-        "sweep": _CHOICE,
-        "c_pto": _NUM,
-        "c_pto_ramp": _PAIR,
-        **_PTO_LAW,
-        "duration": _NUM,
-        "dt_out": _NUM,
-        "eps0": _NUM,
-        "eps_dot0": _NUM,
-        **_TREE,
-        **_SEA,
-        "heading": _NUM,
-        "integrator": _CHOICE,
-        **_TOLERANCES,
-        "step": _NUM,
-        "max_steps": _COUNT,
-    },
-    "regime": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        **_TREE,
-        "c_pto": _NUM,
-        **_STEADY,
-        **_TOLERANCES,
-    },
-    "attractors": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        **_TREE,
-        "c_pto": _NUM,
-        "eps0_range": _PAIR,
-        "eps_dot0_range": _PAIR,
-        "samples": _COUNT,
-        "seed": _COUNT,
-        **_STEADY,
-        **_TOLERANCES,
-    },
-    "continuation": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        "c_pto": _NUM,
-        "param": _CHOICE,
-        "from_": _NUM,
-        "to": _NUM,
-        "from_state": _STATE,
-        "from_largest_basin": _SWITCH,
-        "subharmonic": _COUNT,
-        "transient_periods": _COUNT,
-        "max_branches": _COUNT,
-    },
-    "optimize": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        "vary": _BOUNDS,
-        "sea": _TEXT,
-        "objective": _CHOICE,
-        "margin_delta": _NUM,
-        "basin_samples": _COUNT,
-        "basin_seed": _COUNT,
-        "hs_deg": _NUM,
-        "tp": _NUM,
-        "gamma": _NUM,
-        "seeds": _COUNT,
-        "first_seed": _COUNT,
-        "kappa": _NUM,
-        "c_pto": _NUM,
-        **_PTO_LAW,
-        "transient_periods": _COUNT,
-        "window_periods": _COUNT,
-        "scan": _COUNT,
-        "max_iters": _COUNT,
-        "tolerance": _NUM,
-        **_TOLERANCES,
-    },
-    "heading-sweep": {
-        "model": _CHOICE,
-        **_TREE,
-        "headings": _LIST,
-        "pitch_deg": _NUM,
-        "period": _NUM,
-        **_SEA,
-        "duration": _NUM,
-        "transient": _NUM,
-        "c_pto": _NUM,
-        **_TOLERANCES,
-    },
-    "sweep-pto": {
-        "model": _CHOICE,
-        **_HARMONIC,
-        **_TREE,
-        "c_range": _PAIR,
-        "steps": _COUNT,
-        "ramp": _SWITCH,
-        "ramp_periods": _COUNT,
-        **_STEADY,
-        **_TOLERANCES,
-    },
-    "chirp-map": {
-        "model": _CHOICE,
-        **_TREE,
-        "amplitudes_deg": _LIST,
-        "direction": _CHOICE,
-        "period_range": _PAIR,
-        "sweep": _CHOICE,
-        "duration": _NUM,
-        "window_cycles": _COUNT,
-        "c_pto": _NUM,
-        "series": _SWITCH,
-        **_TOLERANCES,
-    },
-    "power-map": {
-        "model": _CHOICE,
-        **_TREE,
-        "periods": _LIST,
-        "amplitudes_deg": _LIST,
-        "waves": _CHOICE,
-        "wave_heights": _LIST,
-        "heading": _NUM,
-        "c_max": _NUM,
-        "ramp_periods": _COUNT,
-        **_TOLERANCES,
-    },
+    "simulate": _kinds(_SimulateFlags),
+    "regime": _kinds(_RegimeFlags),
+    "attractors": _kinds(_AttractorsFlags),
+    "continuation": {**_kinds(_ContinuationFlags), "from_": _NUM, "to": _NUM},
+    "optimize": {**_kinds(_OptimizeFlags), "vary": _BOUNDS, "sea": _TEXT},
+    "heading-sweep": _kinds(_HeadingSweepFlags),
+    "sweep-pto": _kinds(_SweepPtoFlags),
+    "chirp-map": _kinds(_ChirpMapFlags),
+    "power-map": _kinds(_PowerMapFlags),
 }
 
 
@@ -282,7 +332,7 @@ def _values(keyword: str, kind: int, v: Any) -> List[str]:
         except TypeError:
             raise TypeError(f"{keyword}: expected numbers or a list text like '4:16:1', found {v!r}") from None
         text = ",".join(_number(keyword, x) for x in items)
-    elif kind in (_CHOICE, _TEXT):
+    elif kind == _TEXT:
         if not isinstance(v, str):
             raise TypeError(f"{keyword}: expected a string, found {v!r}")
         text = v
@@ -310,7 +360,13 @@ def _argv(command: str, given: Mapping[str, Any], extra: Sequence[str] = ()) -> 
     return argv
 
 
-def _spec(spec: Union[None, Spec, str, "_os.PathLike[str]"]) -> Optional[Spec]:
+def _study(command: str, spec: _SpecLike, given: Mapping[str, Any]) -> Dict[str, Any]:
+    """The dict ``gyro-sim COMMAND --json`` prints."""
+    result: Dict[str, Any] = _json.loads(_gyro.study(_spec(spec), _argv(command, given, ["--json"])))
+    return result
+
+
+def _spec(spec: _SpecLike) -> Optional[Spec]:
     if spec is None or isinstance(spec, Spec):
         return spec
     if isinstance(spec, (str, _os.PathLike)):
@@ -328,18 +384,30 @@ class Run:
     CSV's order. ``summary`` is the dict ``--json`` prints (docs/cli.md §3.3).
     """
 
-    def __init__(self, summary: Dict[str, Any], names: Sequence[str], arrays: Sequence[Any]):
+    summary: Dict[str, Any]
+    columns: Tuple[str, ...]
+    # The columns of every run, declared for type checkers (`__getattr__` serves them).
+    t: npt.NDArray[np.float64]
+    eps: npt.NDArray[np.float64]
+    eps_dot: npt.NDArray[np.float64]
+    power_w: npt.NDArray[np.float64]
+    roll: npt.NDArray[np.float64]
+    pitch: npt.NDArray[np.float64]
+    yaw: npt.NDArray[np.float64]
+    c_pto: npt.NDArray[np.float64]
+
+    def __init__(self, summary: Dict[str, Any], names: Sequence[str], arrays: Sequence[Any]) -> None:
         self.summary = summary
         self.columns = tuple(names)
-        self._data = dict(zip(names, arrays))
+        self._data: Dict[str, npt.NDArray[np.float64]] = dict(zip(names, arrays))
 
-    def __getattr__(self, name: str) -> Any:
-        data = self.__dict__.get("_data", {})
+    def __getattr__(self, name: str) -> npt.NDArray[np.float64]:
+        data: Dict[str, npt.NDArray[np.float64]] = self.__dict__.get("_data", {})
         if name in data:
             return data[name]
         raise AttributeError(f"Run has no column {name!r} (columns: {', '.join(self.__dict__.get('columns', ()))})")
 
-    def __getitem__(self, name: str) -> Any:
+    def __getitem__(self, name: str) -> npt.NDArray[np.float64]:
         return self._data[name]
 
     def __len__(self) -> int:
@@ -355,22 +423,22 @@ class Run:
             f"mean power {s['mean_power_w']:.6g} W over {s['duration_s']:g} s)"
         )
 
-    def to_pandas(self):
+    def to_pandas(self) -> Any:
         """The samples as a ``pandas.DataFrame``, the columns of the CSV (what
         ``pandas.read_csv`` makes of ``gyro-sim simulate --out``). Needs pandas."""
-        import pandas
+        import pandas  # type: ignore[import-untyped,unused-ignore]
 
         return pandas.DataFrame({n: self._data[n] for n in self.columns}, columns=list(self.columns))
 
 
-class StudyResult(dict):
+class StudyResult(Dict[str, Any]):
     """The dict a study's ``--json`` prints (docs/cli.md §4–§7)."""
 
 
 class PowerMap(StudyResult):
     """``power_map``'s result: the dict of ``gyro-sim power-map --json``."""
 
-    def to_xarray(self):
+    def to_xarray(self) -> Any:
         """The map as an ``xarray.Dataset`` over ``period_s`` × ``amplitude_deg`` (a hull's:
         × ``wave_height_m``): ``best_mean_power_w`` (W) and ``optimal_c_pto`` (N m s/rad).
         Needs xarray."""
@@ -401,7 +469,7 @@ class PowerMap(StudyResult):
 class ChirpMap(StudyResult):
     """``chirp_map``'s result: the dict of ``gyro-sim chirp-map --json``."""
 
-    def to_xarray(self):
+    def to_xarray(self) -> Any:
         """The windows as an ``xarray.Dataset`` over ``amplitude_deg`` × ``direction`` ×
         ``window`` (NaN where a chirp has fewer windows): ``frequency_hz``, ``period_s``,
         ``eps_dot_amplitude_max``, ``eps_bar_mean``, ``branches``,
@@ -430,7 +498,7 @@ class ChirpMap(StudyResult):
                 klass[i, j, w] = win["classification"]
         dims = ("amplitude_deg", "direction", "window")
         units = {"frequency_hz": "Hz", "period_s": "s", "eps_dot_amplitude_max": "rad/s", "eps_bar_mean": "rad/s"}
-        variables = {k: (dims, v, {"units": units[k]} if k in units else {}) for k, v in data.items()}
+        variables: Dict[str, Any] = {k: (dims, v, {"units": units[k]} if k in units else {}) for k, v in data.items()}
         variables.update({k: (dims, v) for k, v in flags.items()})
         variables["classification"] = (dims, klass.astype(str))
         return xarray.Dataset(
@@ -447,7 +515,7 @@ class ChirpMap(StudyResult):
 class SweepPto(StudyResult):
     """``sweep_pto``'s result: the dict of ``gyro-sim sweep-pto --json``."""
 
-    def to_xarray(self):
+    def to_xarray(self) -> Any:
         """The fixed values as an ``xarray.Dataset`` over ``c_pto``: the report fields
         of ``regime`` (NaN for null). Needs xarray."""
         import numpy
@@ -481,49 +549,8 @@ def _attrs(result: Mapping[str, Any], skip: Sequence[str]) -> Dict[str, Any]:
 
 
 def simulate(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    chirp: Optional[str] = None,
-    period_range: Union[None, str, Sequence[float]] = None,
-    sweep: Optional[str] = None,
-    c_pto: Optional[float] = None,
-    c_pto_ramp: Union[None, str, Sequence[float]] = None,
-    pto_law: Optional[str] = None,
-    k_pto: Optional[float] = None,
-    max_torque: Optional[float] = None,
-    max_power: Optional[float] = None,
-    coulomb_torque: Optional[float] = None,
-    coulomb_rate: Optional[float] = None,
-    latch_hold: Optional[float] = None,
-    declutch_time: Optional[float] = None,
-    mppt_window: Optional[float] = None,
-    mppt_step: Optional[float] = None,
-    duration: Optional[float] = None,
-    dt_out: Optional[float] = None,
-    eps0: Optional[float] = None,
-    eps_dot0: Optional[float] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    waves: Optional[str] = None,
-    wave_height: Optional[float] = None,
-    heading: Optional[float] = None,
-    hs: Optional[float] = None,
-    tp: Optional[float] = None,
-    gamma: Optional[float] = None,
-    spreading: Optional[float] = None,
-    seed: Optional[int] = None,
-    components: Optional[int] = None,
-    integrator: Optional[str] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    step: Optional[float] = None,
-    max_steps: Optional[int] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_SimulateFlags],
 ) -> Run:
     """One time-domain run, as ``gyro-sim simulate`` (docs/cli.md §3).
 
@@ -550,29 +577,13 @@ def simulate(
     Returns a :class:`Run`. Raises ``ValueError`` naming the keyword for a bad value,
     :class:`SpecError` for a bad spec file, :class:`RunError` when the run fails.
     """
-    given = dict(locals())
-    given.pop("spec")
-    summary, names, arrays = _gyro.simulate(_spec(spec), _argv("simulate", given))
+    summary, names, arrays = _gyro.simulate(_spec(spec), _argv("simulate", flags))
     return Run(_json.loads(summary), names, arrays)
 
 
 def regime(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    c_pto: Optional[float] = None,
-    transient_periods: Optional[int] = None,
-    window_periods: Optional[int] = None,
-    lyapunov_periods: Optional[int] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_RegimeFlags],
 ) -> StudyResult:
     """The steady state of one harmonic case, as ``gyro-sim regime --json`` (docs/cli.md
     §4): branches, rotation, mean power, Lyapunov exponent.
@@ -581,32 +592,12 @@ def regime(
     ``transient_periods=100``, ``window_periods=48``, ``lyapunov_periods=200``,
     ``rtol=atol=1e-9``, ``model="full"``.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("regime", given, ["--json"]))))
+    return StudyResult(_study("regime", spec, flags))
 
 
 def attractors(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    c_pto: Optional[float] = None,
-    samples: Optional[int] = None,
-    seed: Optional[int] = None,
-    eps0_range: Union[None, str, Sequence[float]] = None,
-    eps_dot0_range: Union[None, str, Sequence[float]] = None,
-    transient_periods: Optional[int] = None,
-    window_periods: Optional[int] = None,
-    lyapunov_periods: Optional[int] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_AttractorsFlags],
 ) -> StudyResult:
     """The coexisting attractors of one harmonic case and their basin fractions, as
     ``gyro-sim attractors --json`` (docs/cli.md §12): the steady state of :func:`regime`
@@ -615,28 +606,15 @@ def attractors(
     Defaults (None): ``samples=64``, ``seed=0``, ``eps0_range=(-pi, pi)``,
     ``eps_dot0_range=(-3, 3)``, the rest as :func:`regime`.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("attractors", given, ["--json"]))))
+    return StudyResult(_study("attractors", spec, flags))
 
 
 def continuation(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    spec: _SpecLike = None,
     *,
     from_: float,
     to: float,
-    param: Optional[str] = None,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    c_pto: Optional[float] = None,
-    from_state: Union[None, str, Sequence[float]] = None,
-    from_largest_basin: Optional[bool] = None,
-    subharmonic: Optional[int] = None,
-    transient_periods: Optional[int] = None,
-    max_branches: Optional[int] = None,
-    model: Optional[str] = None,
+    **flags: Unpack[_ContinuationFlags],
 ) -> StudyResult:
     """A periodic orbit followed in ``param`` from ``from_`` to ``to``, with its Floquet
     multipliers and bifurcations, as ``gyro-sim continuation --json`` (docs/cli.md §14);
@@ -646,49 +624,15 @@ def continuation(
     rest (``from_state=(eps0, eps_dot0)``, or ``from_largest_basin=True``),
     ``transient_periods=100``, ``max_branches=3``.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("continuation", given, ["--json"]))))
+    return StudyResult(_study("continuation", spec, {"from_": from_, "to": to, **flags}))
 
 
 def optimize(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
+    spec: _SpecLike = None,
     *,
     vary: Union[str, Sequence[str], Mapping[str, Sequence[float]]],
     sea: Union[None, str, "_os.PathLike[str]"] = None,
-    objective: Optional[str] = None,
-    margin_delta: Optional[float] = None,
-    basin_samples: Optional[int] = None,
-    basin_seed: Optional[int] = None,
-    hs_deg: Optional[float] = None,
-    tp: Optional[float] = None,
-    gamma: Optional[float] = None,
-    seeds: Optional[int] = None,
-    first_seed: Optional[int] = None,
-    kappa: Optional[float] = None,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    c_pto: Optional[float] = None,
-    pto_law: Optional[str] = None,
-    k_pto: Optional[float] = None,
-    max_torque: Optional[float] = None,
-    max_power: Optional[float] = None,
-    coulomb_torque: Optional[float] = None,
-    coulomb_rate: Optional[float] = None,
-    latch_hold: Optional[float] = None,
-    declutch_time: Optional[float] = None,
-    mppt_window: Optional[float] = None,
-    mppt_step: Optional[float] = None,
-    transient_periods: Optional[int] = None,
-    window_periods: Optional[int] = None,
-    scan: Optional[int] = None,
-    max_iters: Optional[int] = None,
-    tolerance: Optional[float] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    **flags: Unpack[_OptimizeFlags],
 ) -> StudyResult:
     """The largest mean power of one harmonic case over design variables within bounds,
     as ``gyro-sim optimize --json`` (docs/cli.md §17, docs/pto.md §3).
@@ -705,36 +649,13 @@ def optimize(
     a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is
     then the probability-weighted mean power (docs/pto.md §3).
     """
-    given = dict(locals())
-    given.pop("spec")
-    if sea is not None:
-        given["sea"] = _os.fspath(sea)
-    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("optimize", given, ["--json"]))))
+    given = {"vary": vary, "sea": None if sea is None else _os.fspath(sea), **flags}
+    return StudyResult(_study("optimize", spec, given))
 
 
 def heading_sweep(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    headings: Union[None, str, float, Sequence[float]] = None,
-    pitch_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    waves: Optional[str] = None,
-    wave_height: Optional[float] = None,
-    hs: Optional[float] = None,
-    tp: Optional[float] = None,
-    gamma: Optional[float] = None,
-    spreading: Optional[float] = None,
-    seed: Optional[int] = None,
-    components: Optional[int] = None,
-    duration: Optional[float] = None,
-    transient: Optional[float] = None,
-    c_pto: Optional[float] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_HeadingSweepFlags],
 ) -> StudyResult:
     """The mean PTO power against the waves' heading, as ``gyro-sim heading-sweep --json``
     (docs/cli.md §16): a hull's sea (the wave keywords of :func:`simulate`) turned to each
@@ -743,31 +664,12 @@ def heading_sweep(
     Defaults (None): ``headings="0:90:15"`` (degrees), ``pitch_deg=8``, ``duration=300``,
     ``transient=100`` (s).
     """
-    given = dict(locals())
-    given.pop("spec")
-    return StudyResult(_json.loads(_gyro.study(_spec(spec), _argv("heading-sweep", given, ["--json"]))))
+    return StudyResult(_study("heading-sweep", spec, flags))
 
 
 def sweep_pto(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    roll_deg: Optional[float] = None,
-    pitch_deg: Optional[float] = None,
-    yaw_deg: Optional[float] = None,
-    period: Optional[float] = None,
-    c_range: Union[None, str, Sequence[float]] = None,
-    steps: Optional[int] = None,
-    ramp: Optional[bool] = None,
-    ramp_periods: Optional[int] = None,
-    transient_periods: Optional[int] = None,
-    window_periods: Optional[int] = None,
-    lyapunov_periods: Optional[int] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_SweepPtoFlags],
 ) -> SweepPto:
     """The PTO damping swept over one harmonic case, as ``gyro-sim sweep-pto --json``
     (docs/cli.md §5).
@@ -775,28 +677,12 @@ def sweep_pto(
     Defaults (None): ``c_range=(0, 20000)``, ``steps=21``, ``ramp=False`` (True: also
     the slow ramp, ``ramp_periods=2000``), the steady state of :func:`regime`.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return SweepPto(_json.loads(_gyro.study(_spec(spec), _argv("sweep-pto", given, ["--json"]))))
+    return SweepPto(_study("sweep-pto", spec, flags))
 
 
 def chirp_map(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    amplitudes_deg: Union[None, str, float, Sequence[float]] = None,
-    direction: Optional[str] = None,
-    period_range: Union[None, str, Sequence[float]] = None,
-    sweep: Optional[str] = None,
-    duration: Optional[float] = None,
-    window_cycles: Optional[int] = None,
-    c_pto: Optional[float] = None,
-    series: Optional[bool] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_ChirpMapFlags],
 ) -> ChirpMap:
     """Responses to slow pitch chirps, as ``gyro-sim chirp-map --json`` (docs/cli.md §6).
 
@@ -804,27 +690,12 @@ def chirp_map(
     ``direction="both"``, ``period_range=(3, 15)``, ``sweep="frequency"``,
     ``duration=30000`` (s), ``window_cycles=48``, ``c_pto=0``, ``series=False``.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return ChirpMap(_json.loads(_gyro.study(_spec(spec), _argv("chirp-map", given, ["--json"]))))
+    return ChirpMap(_study("chirp-map", spec, flags))
 
 
 def power_map(
-    spec: Union[None, Spec, str, "_os.PathLike[str]"] = None,
-    *,
-    periods: Union[None, str, float, Sequence[float]] = None,
-    amplitudes_deg: Union[None, str, float, Sequence[float]] = None,
-    waves: Optional[str] = None,
-    wave_heights: Union[None, str, float, Sequence[float]] = None,
-    heading: Optional[float] = None,
-    c_max: Optional[float] = None,
-    ramp_periods: Optional[int] = None,
-    coordinate: Optional[str] = None,
-    q0: Optional[Mapping[str, float]] = None,
-    wave_moment: Optional[Mapping[str, float]] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    model: Optional[str] = None,
+    spec: _SpecLike = None,
+    **flags: Unpack[_PowerMapFlags],
 ) -> PowerMap:
     """The best mean power and optimal c_PTO over periods × pitch amplitudes, as
     ``gyro-sim power-map --json`` (docs/cli.md §7).
@@ -834,12 +705,10 @@ def power_map(
     ``waves="regular"``, ``wave_heights`` (m, default ``"0.5:3:0.5"``) and ``heading``
     instead of ``amplitudes_deg``.
     """
-    given = dict(locals())
-    given.pop("spec")
-    return PowerMap(_json.loads(_gyro.study(_spec(spec), _argv("power-map", given, ["--json"]))))
+    return PowerMap(_study("power-map", spec, flags))
 
 
-_RESULTS = {
+_RESULTS: Dict[str, type[StudyResult]] = {
     "power-map": PowerMap,
     "chirp-map": ChirpMap,
     "sweep-pto": SweepPto,
@@ -848,7 +717,7 @@ _RESULTS = {
 _STUDIES = "power-map, sweep-pto, chirp-map or attractors"
 
 
-def cases(study: str, spec: Union[None, Spec, str, "_os.PathLike[str]"] = None, **flags: Any) -> List[Dict[str, Any]]:
+def cases(study: str, spec: _SpecLike = None, **flags: Any) -> List[Dict[str, Any]]:
     """The cases of a study, as ``gyro-sim cases STUDY`` writes them (docs/cli.md §8):
     one dict per case with its ``id``, ``index``, ``count``, the study's ``flags`` and its
     ``params``.
