@@ -28,10 +28,11 @@ pub trait EquationOfMotion {
     }
 }
 
-/// A one-coordinate equation of motion given as a function `(ε, ε̇, motion, c_PTO) → ε̈`
-/// and its name: how the registry hands out the generated models of structures other
-/// than the default one.
-pub struct FnModel<F>(pub F, pub &'static str);
+/// A one-coordinate equation of motion given as a function `(ε, ε̇, motion, c_PTO) → ε̈`,
+/// its name and its generated series program if it has one (the specialised full model:
+/// for the Taylor integrator): how the registry hands out the generated models of
+/// structures other than the default one.
+pub struct FnModel<F>(pub F, pub &'static str, pub Option<crate::series::SeriesModel>);
 
 impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for FnModel<F> {
     fn name(&self) -> &'static str {
@@ -42,24 +43,9 @@ impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for FnModel<
     fn eps_ddot(&self, eps: f64, eps_dot: f64, motion: &PlatformMotion, c_pto: f64) -> f64 {
         (self.0)(eps, eps_dot, motion, c_pto)
     }
-}
-
-/// A [`FnModel`] with its generated series program: how the registry hands out the
-/// specialised full model of a one-coordinate structure, for the Taylor integrator.
-pub struct SeriesFnModel<F>(pub F, pub &'static str, pub crate::series::SeriesModel);
-
-impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for SeriesFnModel<F> {
-    fn name(&self) -> &'static str {
-        self.1
-    }
-
-    #[inline]
-    fn eps_ddot(&self, eps: f64, eps_dot: f64, motion: &PlatformMotion, c_pto: f64) -> f64 {
-        (self.0)(eps, eps_dot, motion, c_pto)
-    }
 
     fn series(&self) -> Option<crate::series::SeriesModel> {
-        Some(self.2)
+        self.2
     }
 }
 

@@ -149,35 +149,24 @@ fn module_file(spec: &Spec, models: &Models) -> TokenStream {
 /// engine's interfaces (specialised for the baked numbers, else parametric), for the
 /// registry of structures.
 fn boxed_models() -> TokenStream {
-    let arm = |kind: &str, module: TokenStream| {
+    // `series`: the specialised flavour's series program (the full model's only).
+    let arm = |kind: &str, module: TokenStream, series: TokenStream| {
         let variant = ident(&format!("{}{}", kind[..1].to_uppercase(), &kind[1..]));
         quote! {
-            (K::#variant, true) => (Box::new(FnModel(#module::eps_ddot, #kind)), "specialised"),
+            (K::#variant, true) => (Box::new(FnModel(#module::eps_ddot, #kind, #series)), "specialised"),
             (K::#variant, false) => {
                 let k = #module::Constants::new(&p);
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     #module::eps_ddot_parametric(&k, e, d, m, c)
                 };
-                (Box::new(FnModel(f, #kind)), "parametric")
+                (Box::new(FnModel(f, #kind, None)), "parametric")
             }
         }
     };
     let arms = [
-        quote! {
-            (K::Full, true) => (
-                Box::new(SeriesFnModel(full::eps_ddot, "full", taylor::SERIES)),
-                "specialised",
-            ),
-            (K::Full, false) => {
-                let k = full::Constants::new(&p);
-                let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
-                    full::eps_ddot_parametric(&k, e, d, m, c)
-                };
-                (Box::new(FnModel(f, "full")), "parametric")
-            }
-        },
-        arm("linear", quote! { linear }),
-        arm("mathieu", quote! { mathieu }),
+        arm("full", quote! { full }, quote! { Some(taylor::SERIES) }),
+        arm("linear", quote! { linear }, quote! { None }),
+        arm("mathieu", quote! { mathieu }, quote! { None }),
     ];
     quote! {
         /// The model `kind` of a spec of this structure behind the engine's interface,
@@ -190,7 +179,7 @@ fn boxed_models() -> TokenStream {
             kind: crate::equations::ModelKind,
         ) -> Option<(Box<dyn crate::model::EquationOfMotion + Send + Sync>, &'static str)> {
             use crate::equations::ModelKind as K;
-            use crate::model::{FnModel, PlatformMotion, SeriesFnModel};
+            use crate::model::{FnModel, PlatformMotion};
             let p = Params::from_spec(spec);
             Some(match (kind, p == Params::BAKED) {
                 #(#arms)*

@@ -375,6 +375,7 @@ pub(super) fn module_models() -> TokenStream {
 }
 
 fn full_model() -> TokenStream {
+    let full_head = dynamics_head("full", &super::expr::ident("full"));
     quote! {
         /// The full model for one parameter set: the specialised flavour for the baked
         /// numbers, the parametric one otherwise.
@@ -398,31 +399,7 @@ fn full_model() -> TokenStream {
         }
 
         impl crate::model::Dynamics<N> for Model {
-            fn name(&self) -> &'static str {
-                "full"
-            }
-
-            fn flavour_name(&self) -> &'static str {
-                if self.constants.is_some() { "parametric" } else { "specialised" }
-            }
-
-            fn coordinates(&self) -> [&'static str; N] {
-                COORDINATES
-            }
-
-            #[inline]
-            fn accelerations(
-                &self,
-                q: &[f64; N],
-                q_dot: &[f64; N],
-                motion: &crate::model::PlatformMotion,
-                loads: &crate::model::Loads<'_>,
-            ) -> [f64; N] {
-                match &self.constants {
-                    None => full::accelerations(q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
-                    Some(k) => full::accelerations_parametric(k, q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
-                }
-            }
+            #full_head
 
             fn reaction(
                 &self,
@@ -470,10 +447,44 @@ fn full_model() -> TokenStream {
     }
 }
 
+/// The methods of `Dynamics` every tree model's type shares: its name, its flavour (by
+/// whether it holds constants), its coordinates and its accelerations, which `module`
+/// computes in both flavours.
+fn dynamics_head(name: &str, module: &proc_macro2::Ident) -> TokenStream {
+    quote! {
+        fn name(&self) -> &'static str {
+            #name
+        }
+
+        fn flavour_name(&self) -> &'static str {
+            if self.constants.is_some() { "parametric" } else { "specialised" }
+        }
+
+        fn coordinates(&self) -> [&'static str; N] {
+            COORDINATES
+        }
+
+        #[inline]
+        fn accelerations(
+            &self,
+            q: &[f64; N],
+            q_dot: &[f64; N],
+            motion: &crate::model::PlatformMotion,
+            loads: &crate::model::Loads<'_>,
+        ) -> [f64; N] {
+            match &self.constants {
+                None => #module::accelerations(q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
+                Some(k) => #module::accelerations_parametric(k, q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
+            }
+        }
+    }
+}
+
 /// A reduced model's type `ty`, whose functions live in `module`.
 fn reduced_model(ty: &str, module: &str, title: &str) -> TokenStream {
     let ty = super::expr::ident(ty);
     let m = super::expr::ident(module);
+    let head = dynamics_head(module, &m);
     let doc = format!(
         " The {title} model (docs/equations.md §8.6) for one parameter set, specialised for\n \
          the baked numbers and parametric otherwise; its reaction moment is the full\n \
@@ -499,31 +510,7 @@ fn reduced_model(ty: &str, module: &str, title: &str) -> TokenStream {
         }
 
         impl crate::model::Dynamics<N> for #ty {
-            fn name(&self) -> &'static str {
-                #module
-            }
-
-            fn flavour_name(&self) -> &'static str {
-                if self.constants.is_some() { "parametric" } else { "specialised" }
-            }
-
-            fn coordinates(&self) -> [&'static str; N] {
-                COORDINATES
-            }
-
-            #[inline]
-            fn accelerations(
-                &self,
-                q: &[f64; N],
-                q_dot: &[f64; N],
-                motion: &crate::model::PlatformMotion,
-                loads: &crate::model::Loads<'_>,
-            ) -> [f64; N] {
-                match &self.constants {
-                    None => #m::accelerations(q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
-                    Some(k) => #m::accelerations_parametric(k, q, q_dot, motion, loads.c_pto, loads.wave, loads.locked),
-                }
-            }
+            #head
 
             fn reaction(
                 &self,

@@ -147,13 +147,13 @@ pub fn boxed(
     kind: crate::equations::ModelKind,
 ) -> Option<(Box<dyn crate::model::EquationOfMotion + Send + Sync>, &'static str)> {
     use crate::equations::ModelKind as K;
-    use crate::model::{FnModel, PlatformMotion, SeriesFnModel};
+    use crate::model::{FnModel, PlatformMotion};
     let p = Params::from_spec(spec);
     Some(
         match (kind, p == Params::BAKED) {
             (K::Full, true) => {
                 (
-                    Box::new(SeriesFnModel(full::eps_ddot, "full", taylor::SERIES)),
+                    Box::new(FnModel(full::eps_ddot, "full", Some(taylor::SERIES))),
                     "specialised",
                 )
             }
@@ -162,27 +162,27 @@ pub fn boxed(
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     full::eps_ddot_parametric(&k, e, d, m, c)
                 };
-                (Box::new(FnModel(f, "full")), "parametric")
+                (Box::new(FnModel(f, "full", None)), "parametric")
             }
             (K::Linear, true) => {
-                (Box::new(FnModel(linear::eps_ddot, "linear")), "specialised")
+                (Box::new(FnModel(linear::eps_ddot, "linear", None)), "specialised")
             }
             (K::Linear, false) => {
                 let k = linear::Constants::new(&p);
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     linear::eps_ddot_parametric(&k, e, d, m, c)
                 };
-                (Box::new(FnModel(f, "linear")), "parametric")
+                (Box::new(FnModel(f, "linear", None)), "parametric")
             }
             (K::Mathieu, true) => {
-                (Box::new(FnModel(mathieu::eps_ddot, "mathieu")), "specialised")
+                (Box::new(FnModel(mathieu::eps_ddot, "mathieu", None)), "specialised")
             }
             (K::Mathieu, false) => {
                 let k = mathieu::Constants::new(&p);
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     mathieu::eps_ddot_parametric(&k, e, d, m, c)
                 };
-                (Box::new(FnModel(f, "mathieu")), "parametric")
+                (Box::new(FnModel(f, "mathieu", None)), "parametric")
             }
             (K::Handwritten, _) => return None,
         },
