@@ -144,16 +144,20 @@ impl SteadyState {
     }
 }
 
-/// Integrates from `opts.y0` through the transient and classifies the window after it.
-pub fn steady_state<R: OneCoordinate + ?Sized>(
+/// The window `[t0, t1]` a steady-state study classifies and the run that reaches its
+/// end from `opts.y0` with the study's integrator (the Taylor method where the case has
+/// series): what [`steady_state`] runs, and what a plot of the same case runs to be the
+/// study's to the last bit.
+///
+/// The window runs from one pitch maximum to another, computed as the maxima are, so
+/// that it holds exactly `window_periods + 1` of them whatever the rounding of n·T
+/// (t0 + N·T could fall an ulp short of the last one, which then went missing).
+pub fn steady_run<R: OneCoordinate + ?Sized>(
     model: &R,
     excitation: &Harmonic,
     c_pto: f64,
     opts: &RegimeOptions,
-) -> Result<SteadyState, StudyError> {
-    // The window runs from one pitch maximum to another, computed as the maxima are, so
-    // that it holds exactly `window_periods + 1` of them whatever the rounding of n·T
-    // (t0 + N·T could fall an ulp short of the last one, which then went missing).
+) -> ([f64; 2], RunConfig) {
     let n0 = opts.transient_periods as i64;
     let t0 = excitation.pitch_maximum(n0);
     let t1 = excitation.pitch_maximum(n0 + opts.window_periods as i64);
@@ -168,6 +172,17 @@ pub fn steady_state<R: OneCoordinate + ?Sized>(
     let cfg = RunConfig::new(t1, pto)
         .with_initial_state(opts.y0)
         .with_integrator(integrator);
+    ([t0, t1], cfg)
+}
+
+/// Integrates from `opts.y0` through the transient and classifies the window after it.
+pub fn steady_state<R: OneCoordinate + ?Sized>(
+    model: &R,
+    excitation: &Harmonic,
+    c_pto: f64,
+    opts: &RegimeOptions,
+) -> Result<SteadyState, StudyError> {
+    let ([t0, t1], cfg) = steady_run(model, excitation, c_pto, opts);
     let mut windows = WindowAnalyzer::for_excitation(excitation, vec![t0, t1], |_| c_pto);
     let mut strobe = StroboscopicSampler::from_excitation(excitation, t0, t1);
     let mut start_state = opts.y0;

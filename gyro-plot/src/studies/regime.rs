@@ -24,8 +24,8 @@ use crate::plot::{MinMaxSeries, TIME_BUCKETS};
 use gyro_engine::analysis::{StrobeSample, StroboscopicSampler, WindowAnalyzer, WindowSummary};
 use gyro_engine::excitation::Harmonic;
 use gyro_engine::integrate::{GridSampler, Step};
-use gyro_engine::pto::PtoLaw;
-use gyro_engine::simulate::{OneCoordinate, RunConfig, study_integrator};
+use gyro_engine::simulate::OneCoordinate;
+use gyro_engine::studies::regime::steady_run;
 use gyro_engine::studies::{RegimeOptions, StudyError};
 
 /// The PNG's size, px.
@@ -61,18 +61,6 @@ pub struct RegimeTrace {
     pub summary: Option<WindowSummary>,
 }
 
-/// The window `[t0, t1]` that `regime` classifies with `opts`: from the pitch maximum
-/// after `transient_periods` periods to the one `window_periods` later, computed as the
-/// engine computes it.
-pub fn window(excitation: &Harmonic, opts: &RegimeOptions) -> (f64, f64) {
-    let n0 = opts.transient_periods as i64;
-    let t0 = excitation.pitch_maximum(n0);
-    (
-        t0,
-        excitation.pitch_maximum(n0 + opts.window_periods as i64),
-    )
-}
-
 /// The last `cap` items pushed, in order, and how many were pushed.
 struct Last<T> {
     cap: usize,
@@ -106,20 +94,8 @@ pub fn compute<M: OneCoordinate + ?Sized>(
     c_pto: f64,
     opts: &RegimeOptions,
 ) -> Result<RegimeTrace, StudyError> {
-    let (t0, t1) = window(excitation, opts);
-    let pto = PtoLaw::Constant(c_pto);
-    // regime's integrator (the Taylor method where the case has series), so that the
-    // window is regime's to the last bit.
-    let integrator = study_integrator(
-        model.equation(),
-        excitation,
-        &pto.into(),
-        opts.rtol,
-        opts.atol,
-    );
-    let cfg = RunConfig::new(t1, pto)
-        .with_initial_state(opts.y0)
-        .with_integrator(integrator);
+    // regime's run, so that the window is regime's to the last bit.
+    let ([t0, t1], cfg) = steady_run(model, excitation, c_pto, opts);
     let mut eps_dot = MinMaxSeries::new(t0, t1, TIME_BUCKETS);
     let mut phase = Last::new(PHASE_POINTS);
     let mut strobe = Last::new(MAX_STROBE);
