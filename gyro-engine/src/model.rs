@@ -32,7 +32,11 @@ pub trait EquationOfMotion {
 /// its name and its generated series program if it has one (the specialised full model:
 /// for the Taylor integrator): how the registry hands out the generated models of
 /// structures other than the default one.
-pub struct FnModel<F>(pub F, pub &'static str, pub Option<crate::series::SeriesModel>);
+pub struct FnModel<F>(
+    pub F,
+    pub &'static str,
+    pub Option<crate::series::SeriesModel>,
+);
 
 impl<F: Fn(f64, f64, &PlatformMotion, f64) -> f64> EquationOfMotion for FnModel<F> {
     fn name(&self) -> &'static str {

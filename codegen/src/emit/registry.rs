@@ -25,16 +25,7 @@ pub struct Entry {
 
 /// The module name of a spec file's stem: `gyro-2dof` → `gyro_2dof`.
 pub fn module_name(stem: &str) -> String {
-    let s: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let s = crate::mechanics::system::identifier_chars(stem);
     if s.starts_with(|c: char| c.is_ascii_digit()) {
         format!("s_{s}")
     } else {

@@ -218,10 +218,10 @@ pub struct System {
     pub axis: [Number; 3],
 }
 
-/// Lower-case identifier characters of a body name, never empty.
-pub(crate) fn ident(name: &str, index: usize) -> String {
-    let s: String = name
-        .chars()
+/// `name` in lower-case identifier characters: ASCII letters and digits lowered, every
+/// other character `_`.
+pub(crate) fn identifier_chars(name: &str) -> String {
+    name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() {
                 c.to_ascii_lowercase()
@@ -229,8 +229,12 @@ pub(crate) fn ident(name: &str, index: usize) -> String {
                 '_'
             }
         })
-        .collect();
-    let s = s.trim_matches('_').to_owned();
+        .collect()
+}
+
+/// Lower-case identifier characters of a body name, never empty.
+pub(crate) fn ident(name: &str, index: usize) -> String {
+    let s = identifier_chars(name).trim_matches('_').to_owned();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         format!("body{index}")
     } else {

@@ -365,24 +365,32 @@ fn hull_loads(n: &mut Numbers, spec: &Spec) -> Result<HullLoads, NonFiniteSpecNu
     };
     for &r in &spec.platform.free {
         let (k, name) = (r.index(), r.name());
-        loads.stiffness[k] = n.number(
-            &format!("k_{name}"),
-            &format!("hydrostatic stiffness in {name}, N m/rad"),
-            h.stiffness[k],
+        let numbers = [
+            (
+                &mut loads.stiffness[k],
+                "k",
+                "hydrostatic stiffness",
+                "N m/rad",
+            ),
+            (&mut loads.damping[k], "b", "linear damping", "N m s/rad"),
+            (&mut loads.added_inertia[k], "a", "added inertia", "kg m²"),
+        ];
+        let values = [h.stiffness[k], h.damping[k], h.added_inertia[k]];
+        let sources = [
             Source::HullStiffness(k),
-        )?;
-        loads.damping[k] = n.number(
-            &format!("b_{name}"),
-            &format!("linear damping in {name}, N m s/rad"),
-            h.damping[k],
             Source::HullDamping(k),
-        )?;
-        loads.added_inertia[k] = n.number(
-            &format!("a_{name}"),
-            &format!("added inertia in {name}, kg m²"),
-            h.added_inertia[k],
             Source::HullAddedInertia(k),
-        )?;
+        ];
+        for (((slot, symbol, what, unit), value), source) in
+            numbers.into_iter().zip(values).zip(sources)
+        {
+            *slot = n.number(
+                &format!("{symbol}_{name}"),
+                &format!("{what} in {name}, {unit}"),
+                value,
+                source,
+            )?;
+        }
     }
     Ok(loads)
 }

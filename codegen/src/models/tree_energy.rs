@@ -44,16 +44,7 @@ pub fn energies(sys: &mut TreeSystem, k: &TreeKinematics) -> Result<TreeEnergy, 
     }
     let h = sys.pool.add(&terms);
     let outputs = vec![t, v, h];
-    let runtime = super::tree_reduced::runtime_symbols(sys);
-    let hoisted = sys.pool.hoist_invariants(&outputs, &runtime);
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
-            stage: Stage::Energies,
-            source,
-            fields: Vec::new(),
-        })?;
+    let hoisted = super::tree_reduced::hoist_checked(sys, &outputs, Stage::Energies)?;
     let ops = super::tree::ops_given(&sys.pool, &hoisted, &hoisted.roots);
     let ops_once = super::tree::once_of(&sys.pool, &hoisted, &hoisted.roots);
     Ok(TreeEnergy {

@@ -86,16 +86,8 @@ pub fn jacobian(sys: &mut TreeSystem, eq: &TreeEquations) -> Result<TreeJacobian
             .collect();
         outputs.extend(upper_triangle(&dm));
     }
-    let runtime = super::tree_reduced::runtime_symbols(sys);
-    let hoisted = sys.pool.hoist_invariants(&outputs, &runtime);
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
-            stage: Stage::Model(ModelKind::Jacobian),
-            source,
-            fields: Vec::new(),
-        })?;
+    let hoisted =
+        super::tree_reduced::hoist_checked(sys, &outputs, Stage::Model(ModelKind::Jacobian))?;
     let mut jac = TreeJacobian {
         n,
         live: Vec::new(),

@@ -184,6 +184,27 @@ fn check(sys: &TreeSystem, kind: ModelKind) -> Result<(), DeriveError> {
         })
 }
 
+/// `outputs` with their parameter-only work hoisted out (the run-time symbols of
+/// [`runtime_symbols`] varying), once every number of the pool is checked finite: a
+/// non-finite one is refused as a [`DeriveError::NonFinite`] of `stage`.
+pub(super) fn hoist_checked(
+    sys: &mut TreeSystem,
+    outputs: &[ExprId],
+    stage: Stage,
+) -> Result<Hoisted, DeriveError> {
+    let runtime = runtime_symbols(sys);
+    let hoisted = sys.pool.hoist_invariants(outputs, &runtime);
+    sys.pool
+        .check_finite()
+        .map_err(|source| DeriveError::NonFinite {
+            flavour: sys.flavour,
+            stage,
+            source,
+            fields: Vec::new(),
+        })?;
+    Ok(hoisted)
+}
+
 /// The symbols the emitted code reads at run time.
 pub(super) fn runtime_symbols(sys: &TreeSystem) -> Vec<SymbolId> {
     sys.inputs().iter().map(|&e| sys.symbol(e)).collect()
