@@ -247,18 +247,39 @@ fn constants_argument(
 }
 
 fn full_file(models: &TreeModels) -> TokenStream {
-    let spec_fns = functions(&models.specialised, Flavour::Specialised);
-    let param_fns = functions(&models.parametric, Flavour::Parametric);
     let p = &models.parametric;
     let constants = constants_type(&p.system, &p.hoisted.constants, p.ops_once);
-    quote! {
+    let doc = quote! {
         //! The full model: q̈ from `M(q) q̈ = F(q, q̇, t)` and the reaction moment on the
         //! platform, specialised and parametric.
+    };
+    flavours_file(doc, constants, both_flavours(models, functions))
+}
+
+/// The functions `f` emits for each flavour, the specialised first.
+pub(super) fn both_flavours(
+    models: &TreeModels,
+    f: impl Fn(&TreeDerivation, Flavour) -> TokenStream,
+) -> TokenStream {
+    let specialised = f(&models.specialised, Flavour::Specialised);
+    let parametric = f(&models.parametric, Flavour::Parametric);
+    quote! { #specialised #parametric }
+}
+
+/// A file of a tree's model in both flavours: its module documentation `doc`, what its
+/// functions read (`Params`, `PlatformMotion`), the `items` before them (the parametric
+/// flavour's `Constants` type) and the `functions`.
+pub(super) fn flavours_file(
+    doc: TokenStream,
+    items: TokenStream,
+    functions: TokenStream,
+) -> TokenStream {
+    quote! {
+        #doc
         use super::Params;
         use crate::model::PlatformMotion;
-        #constants
-        #spec_fns
-        #param_fns
+        #items
+        #functions
     }
 }
 
@@ -327,6 +348,13 @@ impl<'a> Reading<'a> {
         flavour: Flavour,
         q_ddot: bool,
     ) -> Reading<'a> {
+        // The specialised flavour's constants are numbers, folded: none are hoisted, so
+        // its functions take no `k` (the emitters pass both flavours' constants as they
+        // are).
+        assert!(
+            matches!(flavour, Flavour::Parametric) || constants.is_empty(),
+            "the specialised flavour hoisted constants"
+        );
         let mut read = leaves(sys, q_ddot);
         for (i, &(e, _)) in constants.iter().enumerate() {
             let i = lit(i);

@@ -3,7 +3,9 @@
 
 use super::expr::emit_body;
 use super::program::{bound_roots, statements, value};
-use super::tree::{Reading, arguments, constants_type, flavour_words, lit};
+use super::tree::{
+    Reading, arguments, both_flavours, constants_type, flavour_words, flavours_file, lit,
+};
 use crate::ModelKind;
 use crate::expr::eval::topological;
 use crate::expr::{ExprId, Pool};
@@ -39,32 +41,22 @@ fn jacobian_live(d: &TreeDerivation) -> (Vec<ExprId>, Vec<(ExprId, ExprId)>) {
 }
 
 pub(super) fn jacobian_file(models: &TreeModels) -> TokenStream {
-    let spec_fn = jacobian_fn(&models.specialised, Flavour::Specialised);
-    let param_fn = jacobian_fn(&models.parametric, Flavour::Parametric);
     let p = &models.parametric;
     let (_, constants) = jacobian_live(p);
     let ty = constants_type(&p.system, &constants, p.jacobian.ops_once);
-    quote! {
+    let doc = quote! {
         //! The Jacobian of the full model's accelerations with respect to the state,
         //! `∂q̈/∂q` and `∂q̈/∂q̇` (docs/equations.md §8.6): from the residual
         //! `r = M(q) q̈ − F`, `∂q̈/∂x = M⁻¹ (∂F/∂x − (∂M/∂x) q̈)`, with M, F and their
         //! derivatives in one schedule and one LDLᵀ factorisation for q̈ and every column.
-        use super::Params;
-        use crate::model::PlatformMotion;
-        #ty
-        #spec_fn
-        #param_fn
-    }
+    };
+    flavours_file(doc, ty, both_flavours(models, jacobian_fn))
 }
 
 fn jacobian_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
     let sys = &d.system;
     let j: &TreeJacobian = &d.jacobian;
     let (live, constants) = jacobian_live(d);
-    let constants = match flavour {
-        Flavour::Specialised => Vec::new(),
-        Flavour::Parametric => constants,
-    };
     let r = Reading::new(sys, &j.hoisted.roots, &constants, flavour, false);
     let program = j.program(&|i| sys.pool.is_zero(j.hoisted.roots[i]));
     let stmts = bound_roots(&sys.pool, r.roots, &program.live, &r.read);
@@ -100,34 +92,24 @@ fn jacobian_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
 }
 
 pub(super) fn energy_file(models: &TreeModels) -> TokenStream {
-    let spec_fn = energy_fn(&models.specialised, Flavour::Specialised);
-    let param_fn = energy_fn(&models.parametric, Flavour::Parametric);
     let e = &models.parametric.energy;
     let ty = constants_type(&models.parametric.system, &e.hoisted.constants, e.ops_once);
-    quote! {
+    let doc = quote! {
         //! The energies of the full model, for energy accounting: the kinetic energy T
         //! (the hull's infinite-frequency added inertia included), the potential energy
         //! V (gravity, the hull's hydrostatic restoring) and the Jacobi integral
         //! `h = Σ q̇ ∂L/∂q̇ − L`, which the non-conservative generalized forces alone
         //! change when the spin is held by a motor; `T + V − h` changes by the spin
         //! motors' work.
-        use super::Params;
-        use crate::model::PlatformMotion;
-        #ty
-        #spec_fn
-        #param_fn
-    }
+    };
+    flavours_file(doc, ty, both_flavours(models, energy_fn))
 }
 
 /// `energies` of one flavour: `[T, V, h]`.
 fn energy_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
     let sys = &d.system;
     let e = &d.energy;
-    let constants = match flavour {
-        Flavour::Specialised => &[][..],
-        Flavour::Parametric => &e.hoisted.constants[..],
-    };
-    let r = Reading::new(sys, &e.hoisted.roots, constants, flavour, false);
+    let r = Reading::new(sys, &e.hoisted.roots, &e.hoisted.constants, flavour, false);
     let body = emit_body(&sys.pool, r.roots, &r.read);
     let (stmts, outs) = (body.statements, body.roots);
     let used = sys.pool.free_symbols(r.roots);
@@ -153,11 +135,13 @@ fn energy_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
 /// `accelerations` of a reduced model: the first n hoisted roots.
 fn reduced_fn(sys: &TreeSystem, m: &TreeReduced, flavour: Flavour) -> TokenStream {
     let n = m.accelerations.len();
-    let constants = match flavour {
-        Flavour::Specialised => &[][..],
-        Flavour::Parametric => &m.hoisted.constants[..],
-    };
-    let r = Reading::new(sys, &m.hoisted.roots[..n], constants, flavour, false);
+    let r = Reading::new(
+        sys,
+        &m.hoisted.roots[..n],
+        &m.hoisted.constants,
+        flavour,
+        false,
+    );
     let body = emit_body(&sys.pool, r.roots, &r.read);
     let (stmts, outs) = (body.statements, body.roots);
     let used = sys.pool.free_symbols(r.roots);
@@ -193,23 +177,21 @@ pub(super) fn linear_file(models: &TreeModels) -> TokenStream {
         &p.reduced.linear.hoisted.constants,
         p.reduced.linear.ops_once,
     );
-    let mut fns = Vec::new();
-    for (d, flavour) in [
-        (&models.specialised, Flavour::Specialised),
-        (&models.parametric, Flavour::Parametric),
-    ] {
-        fns.push(reduced_fn(&d.system, &d.reduced.linear, flavour));
-        fns.push(state_space_fn(d, flavour));
-    }
-    quote! {
+    let fns = both_flavours(models, |d, flavour| {
+        let (reduced, state_space) = (
+            reduced_fn(&d.system, &d.reduced.linear, flavour),
+            state_space_fn(d, flavour),
+        );
+        quote! { #reduced #state_space }
+    });
+    let doc = quote! {
         //! The linear model (docs/equations.md §8.6): the first-order Taylor polynomial of
         //! the full model's q̈ about q = 0, q̇ = 0, the platform at rest and no wave moment,
         //! with c_PTO and the locked joints' angles exact. As a state-space system,
         //! `y' = c + A y + B u`, y = [q, q̇], u = [the platform's angles, rates and
         //! accelerations (roll, pitch, yaw each), the wave moments].
-        use super::Params;
-        use crate::model::PlatformMotion;
-
+    };
+    let items = quote! {
         /// The size of the excitation u: 9 platform slots (those of free rotations,
         /// which are coordinates, have zero columns), then one wave moment per free
         /// rotation.
@@ -228,8 +210,8 @@ pub(super) fn linear_file(models: &TreeModels) -> TokenStream {
         }
 
         #ty
-        #(#fns)*
-    }
+    };
+    flavours_file(doc, items, fns)
 }
 
 /// `state_space`: c, A and B for the loads (c_PTO and the locked angles).
@@ -237,11 +219,13 @@ fn state_space_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
     let sys = &d.system;
     let m = &d.reduced.linear;
     let n = d.n();
-    let constants = match flavour {
-        Flavour::Specialised => &[][..],
-        Flavour::Parametric => &m.hoisted.constants[..],
-    };
-    let r = Reading::new(sys, &m.hoisted.roots[n..], constants, flavour, false);
+    let r = Reading::new(
+        sys,
+        &m.hoisted.roots[n..],
+        &m.hoisted.constants,
+        flavour,
+        false,
+    );
     let body = emit_body(&sys.pool, r.roots, &r.read);
     let (stmts, outs) = (body.statements, body.roots);
     let inputs = outs.len() / n - 1 - 2 * n;
@@ -310,27 +294,19 @@ fn state_space_fn(d: &TreeDerivation, flavour: Flavour) -> TokenStream {
 }
 
 pub(super) fn mathieu_file(models: &TreeModels) -> TokenStream {
-    let p = &models.parametric;
-    let m = &p.reduced.mathieu;
-    let ty = constants_type(&p.system, &m.hoisted.constants, m.ops_once);
-    let spec_fn = reduced_fn(
-        &models.specialised.system,
-        &models.specialised.reduced.mathieu,
-        Flavour::Specialised,
-    );
-    let param_fn = reduced_fn(&p.system, m, Flavour::Parametric);
-    quote! {
+    let m = &models.parametric.reduced.mathieu;
+    let ty = constants_type(&models.parametric.system, &m.hoisted.constants, m.ops_once);
+    let doc = quote! {
         //! The Mathieu model (docs/equations.md §8.6): the Taylor polynomial of the full
         //! model's q̈ of degree ≤ 1 in the state y = [q, q̇] and ≤ 1 in the excitation u
         //! (the prescribed platform motion and the wave moments), their products kept:
         //! `q̈ = c + B u + (A + Σ_m u_m C_m) y`, the parametric terms `u_m C_m y` being
         //! what the linear model loses.
-        use super::Params;
-        use crate::model::PlatformMotion;
-        #ty
-        #spec_fn
-        #param_fn
-    }
+    };
+    let fns = both_flavours(models, |d, flavour| {
+        reduced_fn(&d.system, &d.reduced.mathieu, flavour)
+    });
+    flavours_file(doc, ty, fns)
 }
 
 /// The model types of a tree's `mod.rs`: `Model` (the full model and its Jacobian),
