@@ -8,6 +8,9 @@
 //! solve), specialised, at the same points (the other coordinates at the point's ε and
 //! ε̇ scaled), beside the 1-DoF ε̈. Target (issue 18): `hull-pitch` ≤ 2× the 1-DoF.
 
+mod common;
+
+use common::{motion, uniform};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gyro_engine::equations::{Equations, Flavour, Jacobian, ModelKind};
 use gyro_engine::generated::{Params, jacobian};
@@ -19,21 +22,10 @@ use std::hint::black_box;
 const POINTS: usize = 1024;
 
 fn points() -> Vec<(f64, f64, PlatformMotion, f64)> {
-    let mut s = 0x1234_5678u64;
-    let mut u = |lo: f64, hi: f64| {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut u = uniform();
     (0..POINTS)
         .map(|_| {
-            let mut m = PlatformMotion::default();
-            for k in 0..3 {
-                m.angle[k] = u(-0.3, 0.3);
-                m.rate[k] = u(-0.5, 0.5);
-                m.accel[k] = u(-0.5, 0.5);
-            }
+            let m = motion(&mut u);
             (u(-3.0, 3.0), u(-2.0, 2.0), m, u(0.0, 8000.0))
         })
         .collect()

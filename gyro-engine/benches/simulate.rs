@@ -9,36 +9,27 @@
 //!   temporary file (what `gyro-sim simulate --chirp up --duration 30000 --dt-out 0.1
 //!   --out FILE` does, minus argument parsing).
 
+mod common;
+
+use common::{DURATION, chirp_case};
 use std::hint::black_box;
 use std::ops::ControlFlow;
 use std::time::Duration;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
-use gyro_engine::equations::{Equations, ModelKind};
-use gyro_engine::excitation::{Chirp, Direction, Sweep};
+use gyro_engine::equations::Equations;
+use gyro_engine::excitation::Chirp;
 use gyro_engine::integrate::GridSampler;
 use gyro_engine::output::CsvWriter;
 use gyro_engine::pto::PtoLaw;
 use gyro_engine::simulate::{self, Integrator, PowerMeter, RunConfig, Sample};
-use model_spec::Spec;
 
-const DURATION: f64 = 30_000.0;
 /// c_PTO, N m s/rad (the default spec has 0: no power to accumulate).
 const C_PTO: f64 = 4000.0;
 
 fn setup() -> (Equations, Chirp, RunConfig) {
-    let spec = Spec::default_spec();
-    let model = Equations::new(&spec, "default", ModelKind::Full).expect("default spec fits");
-    assert_eq!(model.flavour_name(), "specialised");
-    let chirp = Chirp::new(
-        [0.0, 8f64.to_radians(), 0.0],
-        (3.0, 15.0),
-        DURATION,
-        Direction::Up,
-        Sweep::Frequency,
-    )
-    .expect("valid chirp");
+    let (model, chirp) = chirp_case();
     let cfg = RunConfig::new(DURATION, PtoLaw::Constant(C_PTO))
         .with_integrator(Integrator::dop853(1e-9, 1e-9));
     (model, chirp, cfg)

@@ -9,33 +9,23 @@
 //!
 //! Target (issue 13): gyro / heyoka ≤ 1.0 on both c_PTO.
 
+mod common;
+
+use common::{DURATION, chirp_case};
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gyro_engine::equations::{Equations, ModelKind};
-use gyro_engine::excitation::{Chirp, Direction, Sweep};
+use gyro_engine::equations::Equations;
+use gyro_engine::excitation::Chirp;
 use gyro_engine::integrate::{NoObserver, Taylor};
 use gyro_engine::pto::PtoLaw;
 use gyro_engine::simulate::{self, Integrator, PowerMeter, RunConfig};
-use model_spec::Spec;
 
-const DURATION: f64 = 30_000.0;
 const TOL: f64 = 1e-9;
 
 fn setup() -> (Equations, Chirp) {
-    let spec = Spec::default_spec();
-    let model = Equations::new(&spec, "default", ModelKind::Full).expect("default spec fits");
-    assert_eq!(model.flavour_name(), "specialised");
-    let chirp = Chirp::new(
-        [0.0, 8f64.to_radians(), 0.0],
-        (3.0, 15.0),
-        DURATION,
-        Direction::Up,
-        Sweep::Frequency,
-    )
-    .expect("valid chirp");
-    (model, chirp)
+    chirp_case()
 }
 
 fn integrators() -> [(&'static str, Integrator); 2] {

@@ -14,6 +14,9 @@
 //! * `rigid_body/vec` — `TreeModel::accelerations` (slices in, a `Vec` out, a dynamic
 //!   Cholesky).
 
+mod common;
+
+use common::{motion, uniform};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gyro_engine::generated::{gyro_2dof, hull_pitch, twin_gyro};
 use gyro_engine::handwritten::{TreeDynamics, TreeModel};
@@ -43,21 +46,10 @@ impl Point {
 }
 
 fn points(free: usize) -> Vec<Point> {
-    let mut s = 0x1234_5678u64;
-    let mut u = |lo: f64, hi: f64| {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut u = uniform();
     (0..POINTS)
         .map(|_| {
-            let mut m = PlatformMotion::default();
-            for k in 0..3 {
-                m.angle[k] = u(-0.3, 0.3);
-                m.rate[k] = u(-0.5, 0.5);
-                m.accel[k] = u(-0.5, 0.5);
-            }
+            let m = motion(&mut u);
             // A free rotation's angle is a hull's: small.
             let q = [0, 1].map(|c| if c < free { u(-0.3, 0.3) } else { u(-3.0, 3.0) });
             Point {
@@ -130,69 +122,32 @@ fn specialised<M>(model: M, flavour: impl Fn(&M) -> &'static str) -> M {
     model
 }
 
+/// One spec's benchmarks from its generated module: the model and its parametric
+/// accelerations. Each module has types of its own, so a macro and not a generic function.
+macro_rules! bench_module {
+    ($c:expr, $name:literal, $module:ident) => {{
+        let text = include_str!(concat!("../../model-spec/specs/", $name, ".toml"));
+        let params = $module::Params::from_spec(&Spec::from_toml_str(text, $name).unwrap());
+        let k = $module::full::Constants::new(&params);
+        let model = specialised($module::Model::new(&params), |m| m.flavour_name());
+        bench_spec($c, $name, text, &model, |p| {
+            $module::full::accelerations_parametric(
+                &k,
+                &p.q,
+                &p.q_dot,
+                &p.motion,
+                &p.c_pto,
+                &p.wave,
+                &[],
+            )
+        });
+    }};
+}
+
 fn tree_models(c: &mut Criterion) {
-    let twin = include_str!("../../model-spec/specs/twin-gyro.toml");
-    let params = twin_gyro::Params::from_spec(&Spec::from_toml_str(twin, "twin").unwrap());
-    let k = twin_gyro::full::Constants::new(&params);
-    bench_spec(
-        c,
-        "twin-gyro",
-        twin,
-        &specialised(twin_gyro::Model::new(&params), |m| m.flavour_name()),
-        |p| {
-            twin_gyro::full::accelerations_parametric(
-                &k,
-                &p.q,
-                &p.q_dot,
-                &p.motion,
-                &p.c_pto,
-                &p.wave,
-                &[],
-            )
-        },
-    );
-
-    let hull = include_str!("../../model-spec/specs/hull-pitch.toml");
-    let params = hull_pitch::Params::from_spec(&Spec::from_toml_str(hull, "hull").unwrap());
-    let k = hull_pitch::full::Constants::new(&params);
-    bench_spec(
-        c,
-        "hull-pitch",
-        hull,
-        &specialised(hull_pitch::Model::new(&params), |m| m.flavour_name()),
-        |p| {
-            hull_pitch::full::accelerations_parametric(
-                &k,
-                &p.q,
-                &p.q_dot,
-                &p.motion,
-                &p.c_pto,
-                &p.wave,
-                &[],
-            )
-        },
-    );
-
-    let two = include_str!("../../model-spec/specs/gyro-2dof.toml");
-    let params = gyro_2dof::Params::from_spec(&Spec::from_toml_str(two, "2dof").unwrap());
-    let k = gyro_2dof::full::Constants::new(&params);
-    bench_spec(
-        c,
-        "gyro-2dof",
-        two,
-        &specialised(gyro_2dof::Model::new(&params), |m| m.flavour_name()),
-        |p| {
-            gyro_2dof::full::accelerations_parametric(
-                &k,
-                &p.q,
-                &p.q_dot,
-                &p.motion,
-                &p.c_pto,
-                &p.wave,
-                &[],
-            )
-        },
-    );
+    bench_module!(c, "twin-gyro", twin_gyro);
+    bench_module!(c, "hull-pitch", hull_pitch);
+    bench_module!(c, "gyro-2dof", gyro_2dof);
 }
 
 criterion_group! {
