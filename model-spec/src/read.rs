@@ -46,20 +46,8 @@ const JOINT: &[&str] = &[
     "name", "parent", "axis", "offset", "friction", "damping", "locked", "pto",
 ];
 const GIMBAL: &[&str] = &["axis", "r0"];
-const PTO: &[&str] = &[
-    "friction",
-    "damping",
-    "law",
-    "stiffness",
-    "max_torque",
-    "max_power",
-    "coulomb_torque",
-    "coulomb_rate",
-    "latch_hold",
-    "declutch_time",
-    "mppt_window",
-    "mppt_step",
-];
+/// `[pto]` (the one-gimbal legacy table): the damper's two numbers and the law's keys.
+const PTO: &[&str] = &concat::<12>(&["friction", "damping"], PTO_LAW);
 /// `[joint.pto]`: the torque law and its parameters.
 const PTO_LAW: &[&str] = &[
     "law",
@@ -73,6 +61,22 @@ const PTO_LAW: &[&str] = &[
     "mppt_window",
     "mppt_step",
 ];
+
+/// `a` then `b`, in a constant (N must be their total length: checked when it is built).
+const fn concat<const N: usize>(a: &[&'static str], b: &[&'static str]) -> [&'static str; N] {
+    assert!(a.len() + b.len() == N, "concat: N is not the total length");
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < a.len() {
+        out[i] = a[i];
+        i += 1;
+    }
+    while i < N {
+        out[i] = b[i - a.len()];
+        i += 1;
+    }
+    out
+}
 const BODY: &[&str] = &["name", "frame", "mass", "inertia", "offset", "spin"];
 const SPIN: &[&str] = &["axis", "rate"];
 

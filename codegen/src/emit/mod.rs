@@ -98,22 +98,11 @@ fn finish_file(source: &SpecSource, name: &str, tokens: TokenStream) -> Generate
 
 fn module_file(spec: &Spec, models: &Models) -> TokenStream {
     let structure = spec.structure_fingerprint();
-    let params = &models.parametric.system.parameters;
-    let fields = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let doc = &p.meaning;
-        quote! { #[doc = #doc] pub #n: f64, }
-    });
-    let baked = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let v = float_literal(p.value);
-        quote! { #n: #v, }
-    });
-    let from_spec = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let value = source_tokens(p);
-        quote! { #n: #value, }
-    });
+    let params = params_type(
+        &models.parametric.system.parameters,
+        " The numbers of a spec whose structure is [`STRUCTURE`] (bodies by position).",
+        quote! { let body = |i: usize| spec.body.get(i); },
+    );
     let module_doc = docs::module_doc(spec);
     let mods = ModelKind::ALL.map(|k| ident(k.name()));
     let boxed = boxed_models();
@@ -126,20 +115,7 @@ fn module_file(spec: &Spec, models: &Models) -> TokenStream {
         /// (`model_spec::Spec::structure_fingerprint`).
         pub const STRUCTURE: &str = #structure;
 
-        /// Every number of the spec, by name: the parametric flavour's inputs.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params { #(#fields)* }
-
-        impl Params {
-            /// The numbers the specialised flavour was generated with.
-            pub const BAKED: Params = Params { #(#baked)* };
-
-            /// The numbers of a spec whose structure is [`STRUCTURE`] (bodies by position).
-            pub fn from_spec(spec: &model_spec::Spec) -> Params {
-                let body = |i: usize| spec.body.get(i);
-                Params { #(#from_spec)* }
-            }
-        }
+        #params
 
         #boxed
     }
@@ -198,6 +174,46 @@ fn boxed_models() -> TokenStream {
                 Box::new(move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     jacobian::jacobian_parametric(&k, e, d, m, c)
                 })
+            }
+        }
+    }
+}
+
+/// `Params`, every number of the spec by name, with its baked values and `from_spec`
+/// (documented by `from_spec_doc`; `readers` binds the names the sources read).
+pub(super) fn params_type(
+    params: &[Parameter],
+    from_spec_doc: &str,
+    readers: TokenStream,
+) -> TokenStream {
+    let fields = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let doc = &p.meaning;
+        quote! { #[doc = #doc] pub #n: f64, }
+    });
+    let baked = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let v = float_literal(p.value);
+        quote! { #n: #v, }
+    });
+    let from_spec = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let value = source_tokens(p);
+        quote! { #n: #value, }
+    });
+    quote! {
+        /// Every number of the spec, by name: the parametric flavour's inputs.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params { #(#fields)* }
+
+        impl Params {
+            /// The numbers the specialised flavour was generated with.
+            pub const BAKED: Params = Params { #(#baked)* };
+
+            #[doc = #from_spec_doc]
+            pub fn from_spec(spec: &model_spec::Spec) -> Params {
+                #readers
+                Params { #(#from_spec)* }
             }
         }
     }

@@ -5,10 +5,10 @@
 //! reaction moment), `jacobian.rs`, `linear.rs`, `mathieu.rs` and `energy.rs`
 //! ([`super::tree_models`]); each specialised and parametric.
 
-use super::expr::{emit_body, float_literal, ident};
+use super::expr::{emit_body, ident};
 use super::program::{bound_roots, statements, value};
 use super::tree_models::{energy_file, jacobian_file, linear_file, mathieu_file, module_models};
-use super::{GeneratedFile, SpecSource, finish_file, source_tokens};
+use super::{GeneratedFile, SpecSource, finish_file, params_type};
 use crate::expr::{ExprId, OpCount};
 use crate::mechanics::Flavour;
 use crate::mechanics::tree::TreeSystem;
@@ -51,21 +51,15 @@ fn module_file(spec: &Spec, models: &TreeModels) -> TokenStream {
     let ptos = lit(sys.joint_coordinates().count());
     let waves = lit(sys.free_rotations().count());
     let locked = lit(sys.locked_joints().count());
-    let fields = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let doc = &p.meaning;
-        quote! { #[doc = #doc] pub #name: f64, }
-    });
-    let baked = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let v = float_literal(p.value);
-        quote! { #name: #v, }
-    });
-    let from_spec = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let v = source_tokens(p);
-        quote! { #name: #v, }
-    });
+    let params = params_type(
+        &sys.parameters,
+        " The numbers of a spec whose structure is [`STRUCTURE`].",
+        quote! {
+            let body = |i: usize| spec.body.get(i);
+            let hull = || spec.platform.hull.as_ref();
+            let _ = (&body, &hull);
+        },
+    );
     let doc = module_doc(spec, models);
     let model_name = &spec.model.name;
     let models = module_models();
@@ -95,22 +89,7 @@ fn module_file(spec: &Spec, models: &TreeModels) -> TokenStream {
         /// The locked joints: angle inputs.
         pub const LOCKED: usize = #locked;
 
-        /// Every number of the spec, by name: the parametric flavour's inputs.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params { #(#fields)* }
-
-        impl Params {
-            /// The numbers the specialised flavour was generated with.
-            pub const BAKED: Params = Params { #(#baked)* };
-
-            /// The numbers of a spec whose structure is [`STRUCTURE`].
-            pub fn from_spec(spec: &model_spec::Spec) -> Params {
-                let body = |i: usize| spec.body.get(i);
-                let hull = || spec.platform.hull.as_ref();
-                let _ = (&body, &hull);
-                Params { #(#from_spec)* }
-            }
-        }
+        #params
 
         #models
     }
