@@ -104,6 +104,15 @@ fn coordinate(pool: &mut Pool, n: &str) -> Coordinate {
 }
 
 impl TreeSystem {
+    /// The frame whose joint is coordinate `c` (a joint's coordinate: every one has its
+    /// frame).
+    pub fn frame_of(&self, c: usize) -> usize {
+        self.frames
+            .iter()
+            .position(|t| t.coordinate == Some(c))
+            .expect("a joint coordinate has a frame")
+    }
+
     /// The symbols and constants of `spec` (any valid spec: a tree of joints on a
     /// platform whose rotations are prescribed or free); a NaN or infinite spec number is
     /// an error naming its field.
@@ -495,18 +504,15 @@ pub fn potential_energy(sys: &mut TreeSystem, k: &TreeKinematics) -> ExprId {
 /// side: `(c_PTO + c_f) q̇` on a joint, `b_r q̇_r − M_wave,r` on a free rotation.
 fn dissipation_and_waves(sys: &mut TreeSystem, c: usize) -> ExprId {
     let coord = sys.coordinates[c];
-    let p = &mut sys.pool;
     match coord.kind {
         CoordinateKind::Joint(_) => {
-            let f = sys
-                .frames
-                .iter()
-                .position(|t| t.coordinate == Some(c))
-                .expect("a frame");
+            let f = sys.frame_of(c);
+            let p = &mut sys.pool;
             let cc = p.add(&[sys.frames[f].c_pto, sys.frames[f].friction]);
             p.mul(&[cc, coord.symbols.rate])
         }
         CoordinateKind::Rotation(r) => {
+            let p = &mut sys.pool;
             let d = p.mul(&[sys.hull.damping[r.index()], coord.symbols.rate]);
             p.sub(d, sys.wave[r.index()])
         }
@@ -558,11 +564,7 @@ pub fn tree_quasi_coordinates(sys: &mut TreeSystem) -> (TreeEquations, TreeKinem
         let coord = sys.coordinates[c];
         let (moment, inertia_extra) = match coord.kind {
             CoordinateKind::Joint(_) => {
-                let f = sys
-                    .frames
-                    .iter()
-                    .position(|t| t.coordinate == Some(c))
-                    .expect("frame");
+                let f = sys.frame_of(c);
                 let a = sys.frames[f].axis;
                 (joint_moment(sys, &k, &subtree[f], f, a), None)
             }

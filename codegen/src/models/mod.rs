@@ -213,12 +213,16 @@ fn non_finite_message(
     )
 }
 
-/// The pool's refusal, if any, as the error of `stage`.
-fn check_finite(sys: &System, stage: Stage) -> Result<(), DeriveError> {
-    sys.pool
-        .check_finite()
+/// The pool's refusal, if any, as the error of `stage` (the one-gimbal and the tree
+/// derivations').
+pub(super) fn check_finite(
+    pool: &crate::expr::Pool,
+    flavour: Flavour,
+    stage: Stage,
+) -> Result<(), DeriveError> {
+    pool.check_finite()
         .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
+            flavour,
             stage,
             source,
             fields: Vec::new(),
@@ -350,7 +354,7 @@ fn derive_untraced(spec: &Spec, flavour: Flavour) -> Result<Derivation, DeriveEr
     let sys = &mut e.system;
     let make = |sys: &mut System, kind, outputs: Vec<ExprId>| {
         let m = model(sys, kind, flavour, outputs);
-        check_finite(sys, Stage::Model(kind)).map(|()| m)
+        check_finite(&sys.pool, sys.flavour, Stage::Model(kind)).map(|()| m)
     };
     let full = make(sys, ModelKind::Full, vec![e.equation.eps_ddot])?;
     let linear = make(sys, ModelKind::Linear, vec![e.linear])?;
@@ -406,7 +410,7 @@ fn equations(spec: &Spec, flavour: Flavour, mass_check: bool) -> Result<Equation
     let start = Instant::now();
     let mut sys = System::new(spec, flavour)?;
     let (equation, kinematics) = quasi_coordinates(&mut sys);
-    check_finite(&sys, Stage::EquationOfMotion)?;
+    check_finite(&sys.pool, sys.flavour, Stage::EquationOfMotion)?;
     if mass_check {
         check_mass(&sys, equation.mass)?;
     }
@@ -432,7 +436,7 @@ fn equations(spec: &Spec, flavour: Flavour, mass_check: bool) -> Result<Equation
             model: "linear",
             source,
         })?;
-    check_finite(&sys, Stage::Model(ModelKind::Linear))?;
+    check_finite(&sys.pool, sys.flavour, Stage::Model(ModelKind::Linear))?;
     let mathieu = sys
         .pool
         .taylor(f, &mathieu_trunc)
@@ -440,11 +444,11 @@ fn equations(spec: &Spec, flavour: Flavour, mass_check: bool) -> Result<Equation
             model: "mathieu",
             source,
         })?;
-    check_finite(&sys, Stage::Model(ModelKind::Mathieu))?;
+    check_finite(&sys.pool, sys.flavour, Stage::Model(ModelKind::Mathieu))?;
     let [s_eps, s_rate] = state.map(|e| sys.pool.as_symbol(e).expect("symbol"));
     let d_eps = sys.pool.diff(f, s_eps);
     let d_rate = sys.pool.diff(f, s_rate);
-    check_finite(&sys, Stage::Model(ModelKind::Jacobian))?;
+    check_finite(&sys.pool, sys.flavour, Stage::Model(ModelKind::Jacobian))?;
 
     let kinetic_energy =
         energy::kinetic_energy(&mut sys, &kinematics.angular_velocity, &kinematics.velocity);
@@ -453,7 +457,7 @@ fn equations(spec: &Spec, flavour: Flavour, mass_check: bool) -> Result<Equation
         &kinematics.platform_rotation,
         &kinematics.gimbal_rotation,
     );
-    check_finite(&sys, Stage::Energies)?;
+    check_finite(&sys.pool, sys.flavour, Stage::Energies)?;
     Ok(Equations {
         system: sys,
         kinematics,

@@ -192,12 +192,5 @@ pub fn derive_tree_flavour(spec: &Spec, flavour: Flavour) -> Result<TreeDerivati
 }
 
 fn refused(sys: &TreeSystem, flavour: Flavour) -> Result<(), DeriveError> {
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour,
-            stage: super::Stage::EquationOfMotion,
-            source,
-            fields: Vec::new(),
-        })
+    super::check_finite(&sys.pool, flavour, super::Stage::EquationOfMotion)
 }

@@ -174,14 +174,7 @@ fn assemble(
 }
 
 fn check(sys: &TreeSystem, kind: ModelKind) -> Result<(), DeriveError> {
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
-            stage: Stage::Model(kind),
-            source,
-            fields: Vec::new(),
-        })
+    super::check_finite(&sys.pool, sys.flavour, Stage::Model(kind))
 }
 
 /// `outputs` with their parameter-only work hoisted out (the run-time symbols of
@@ -194,14 +187,7 @@ pub(super) fn hoist_checked(
 ) -> Result<Hoisted, DeriveError> {
     let runtime = runtime_symbols(sys);
     let hoisted = sys.pool.hoist_invariants(outputs, &runtime);
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
-            stage,
-            source,
-            fields: Vec::new(),
-        })?;
+    super::check_finite(&sys.pool, sys.flavour, stage)?;
     Ok(hoisted)
 }
 
