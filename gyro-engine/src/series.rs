@@ -18,8 +18,104 @@ use crate::pto::{Pto, PtoLaw};
 /// The highest order a series holds.
 pub const MAX_ORDER: usize = 32;
 
+/// The coefficients `x_0 … x_MAX_ORDER` of one series of lane type `L` (one number, or
+/// one per case of a batch: [`Lanes`]).
+pub type Series<L> = [L; MAX_ORDER + 1];
+
 /// The coefficients `x_0 … x_MAX_ORDER` of one series.
-pub type Coefficients = [f64; MAX_ORDER + 1];
+pub type Coefficients = Series<f64>;
+
+/// How many cases a batch integrates in lockstep ([`Lanes`]).
+pub const LANES: usize = 4;
+
+/// The number type of the series arithmetic: `f64` for one case, [`Lanes`] for a batch of
+/// [`LANES`] cases in lockstep, element by element. Each lane does exactly the
+/// operations one case does, in the same order, so a batch's lanes equal the cases run
+/// one at a time to the last bit.
+pub trait Lane:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Mul<f64, Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+    + std::ops::AddAssign
+{
+    /// `v` in every lane.
+    fn splat(v: f64) -> Self;
+    /// `(sin x, cos x)` lane by lane.
+    fn sin_cos(self) -> (Self, Self);
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(v: f64) -> f64 {
+        v
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (f64, f64) {
+        f64::sin_cos(self)
+    }
+}
+
+/// [`LANES`] numbers operated on element by element: arrays the compiler vectorises (SSE2
+/// on any x86-64, AVX with `-C target-cpu`), written by hand because the operators of a
+/// SIMD crate would be the same loops.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct Lanes(pub [f64; LANES]);
+
+macro_rules! lanewise {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for Lanes {
+            type Output = Lanes;
+            #[inline(always)]
+            fn $method(self, o: Lanes) -> Lanes {
+                Lanes(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl std::ops::Mul<f64> for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn mul(self, v: f64) -> Lanes {
+        Lanes(self.0.map(|x| x * v))
+    }
+}
+
+impl std::ops::Neg for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn neg(self) -> Lanes {
+        Lanes(self.0.map(|x| -x))
+    }
+}
+
+impl std::ops::AddAssign for Lanes {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Lanes) {
+        *self = *self + o;
+    }
+}
+
+impl Lane for Lanes {
+    #[inline(always)]
+    fn splat(v: f64) -> Lanes {
+        Lanes([v; LANES])
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Lanes, Lanes) {
+        let sc = self.0.map(f64::sin_cos);
+        (Lanes(sc.map(|p| p.0)), Lanes(sc.map(|p| p.1)))
+    }
+}
 
 /// How many input slots lead every generated program: ε, ε̇, the platform angles δ θ ψ,
 /// their rates, their accelerations, c_PTO (the order of codegen's `Inputs::all`).
@@ -46,11 +142,15 @@ pub struct SeriesModel {
     /// Order k of every temporary, returning ε̈_k; inputs at orders 0…k, the rest at
     /// 0…k−1 must be in place.
     pub eps_ddot_order: fn(&mut [Coefficients], usize) -> f64,
+    /// The same for a batch of [`LANES`] cases in lockstep.
+    pub eps_ddot_order_lanes: fn(&mut [Series<Lanes>], usize) -> Lanes,
     /// Slots of the pitch-only program.
     pub pitch_slots: usize,
     /// The same with roll and yaw identically zero ([`PITCH_ONLY_ZEROS`] not read): the
     /// zeros folded at generation time, what they multiply dropped.
     pub eps_ddot_order_pitch: fn(&mut [Coefficients], usize) -> f64,
+    /// The pitch-only program for a batch.
+    pub eps_ddot_order_pitch_lanes: fn(&mut [Series<Lanes>], usize) -> Lanes,
 }
 
 /// The input slots the pitch-only program does not read: roll and yaw, their rates and
@@ -145,35 +245,95 @@ pub fn one_coordinate(
     if ws.slots.len() < slots {
         ws.slots.resize(slots, [0.0; MAX_ORDER + 1]);
     }
-    let m = &ws.motion;
-    // ±0 everywhere (the sign bit shifted out, the rest OR-ed: no branch per element; a
-    // NaN is not zero).
-    let still = |a: &[Coefficients; 3], axis: usize| {
-        a[axis][..=order]
-            .iter()
-            .fold(0u64, |acc, v| acc | (v.to_bits() << 1))
-            == 0
-    };
-    let pitch_only = [0, 2]
-        .iter()
-        .all(|&axis| still(&m.angle, axis) && still(&m.rate, axis) && still(&m.accel, axis));
+    let pitch_only = is_pitch_only(&ws.motion, order);
     let program = if pitch_only {
         model.eps_ddot_order_pitch
     } else {
         model.eps_ddot_order
     };
     let c = &mut ws.slots[..];
-    // The pitch-only program reads no roll or yaw slot (PITCH_ONLY_ZEROS).
-    let axes: &[usize] = if pitch_only { &[1] } else { &[0, 1, 2] };
-    for &axis in axes {
+    for &axis in moving_axes(pitch_only) {
         c[ANGLE + axis][..=order].copy_from_slice(&ws.motion.angle[axis][..=order]);
         c[RATE + axis][..=order].copy_from_slice(&ws.motion.rate[axis][..=order]);
         c[ACCEL + axis][..=order].copy_from_slice(&ws.motion.accel[axis][..=order]);
     }
     c[C_PTO][..=order].copy_from_slice(&ws.c_pto[..=order]);
+    close_the_loop(program, c, *y, order, out);
+}
+
+/// [`one_coordinate`] for a batch of [`LANES`] cases in lockstep: lane l's state `y[l]`,
+/// its inputs' series in `ws[l]`; `slots` is the batch's working memory and `out[k]` the
+/// lanes' `[ε_k, ε̇_k]`. The pitch-only program when every lane's motion is pitch only, so
+/// each lane computes what it would alone (to the last bit) when the lanes agree on that.
+pub fn one_coordinate_lanes(
+    model: &SeriesModel,
+    y: &[[f64; 2]; LANES],
+    order: usize,
+    ws: &[Workspace; LANES],
+    slots: &mut Vec<Series<Lanes>>,
+    out: &mut [[Lanes; 2]],
+) {
+    assert!(order <= MAX_ORDER && out.len() > order);
+    let n = model.slots.max(model.pitch_slots);
+    if slots.len() < n {
+        slots.resize(n, [Lanes::default(); MAX_ORDER + 1]);
+    }
+    let pitch_only = ws.iter().all(|w| is_pitch_only(&w.motion, order));
+    let program = if pitch_only {
+        model.eps_ddot_order_pitch_lanes
+    } else {
+        model.eps_ddot_order_lanes
+    };
+    let c = &mut slots[..];
+    for &axis in moving_axes(pitch_only) {
+        gather(&mut c[ANGLE + axis], order, |l| &ws[l].motion.angle[axis]);
+        gather(&mut c[RATE + axis], order, |l| &ws[l].motion.rate[axis]);
+        gather(&mut c[ACCEL + axis], order, |l| &ws[l].motion.accel[axis]);
+    }
+    gather(&mut c[C_PTO], order, |l| &ws[l].c_pto);
+    let y0 = [0, 1].map(|i| Lanes(std::array::from_fn(|l| y[l][i])));
+    close_the_loop(program, c, y0, order, out);
+}
+
+/// Orders 0…`order` of one input slot of a batch from each lane's series of it.
+fn gather<'a>(dst: &mut Series<Lanes>, order: usize, lane: impl Fn(usize) -> &'a Coefficients) {
+    for (k, d) in dst[..=order].iter_mut().enumerate() {
+        *d = Lanes(std::array::from_fn(|l| lane(l)[k]));
+    }
+}
+
+/// Whether roll and yaw are ±0 to `order` (the sign bit shifted out, the rest OR-ed: no
+/// branch per element; a NaN is not zero): then the pitch-only program serves.
+fn is_pitch_only(m: &MotionSeries, order: usize) -> bool {
+    let still = |a: &[Coefficients; 3], axis: usize| {
+        a[axis][..=order]
+            .iter()
+            .fold(0u64, |acc, v| acc | (v.to_bits() << 1))
+            == 0
+    };
+    [0, 2]
+        .iter()
+        .all(|&axis| still(&m.angle, axis) && still(&m.rate, axis) && still(&m.accel, axis))
+}
+
+/// The platform axes whose slots a program reads: the pitch-only program reads no roll
+/// or yaw slot (PITCH_ONLY_ZEROS).
+fn moving_axes(pitch_only: bool) -> &'static [usize] {
+    if pitch_only { &[1] } else { &[0, 1, 2] }
+}
+
+/// Orders 1…`order` of `[ε, ε̇]` from `y` by `program`, the inputs in place:
+/// `ε_{k+1} = ε̇_k/(k+1)`, `ε̇_{k+1} = ε̈_k/(k+1)`.
+fn close_the_loop<L: Lane>(
+    program: fn(&mut [Series<L>], usize) -> L,
+    c: &mut [Series<L>],
+    y: [L; 2],
+    order: usize,
+    out: &mut [[L; 2]],
+) {
     c[EPS][0] = y[0];
     c[EPS_DOT][0] = y[1];
-    out[0] = *y;
+    out[0] = y;
     for k in 0..order {
         let f = program(c, k);
         let next = 1.0 / (k as f64 + 1.0);
@@ -218,6 +378,22 @@ pub fn rhs_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
     ws: &mut Workspace,
     out: &mut [[f64; 2]],
 ) -> Result<f64, NoSeries> {
+    let (program, horizon) = input_series(model, excitation, pto, t, order, ws)?;
+    one_coordinate(&program, y, order, ws, out);
+    Ok(horizon)
+}
+
+/// The model's series program, and the series at `t` of its inputs (the platform motion,
+/// c_PTO) in `ws` with the time up to which they hold; [`NoSeries`] names the part
+/// without.
+pub fn input_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
+    model: &M,
+    excitation: &E,
+    pto: &Pto,
+    t: f64,
+    order: usize,
+    ws: &mut Workspace,
+) -> Result<(SeriesModel, f64), NoSeries> {
     let program = model.series().ok_or(NoSeries(
         "the model has no Taylor series (only the generated full model of a one-coordinate \
          structure with the spec's own numbers has)",
@@ -231,14 +407,13 @@ pub fn rhs_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
         .series(t, order, &mut ws.motion)
         .ok_or(NoSeries("the excitation has no Taylor series"))?;
     let h_pto = c_pto_series(&pto.damping, t, order, &mut ws.c_pto);
-    one_coordinate(&program, y, order, ws, out);
-    Ok(h_motion.min(h_pto))
+    Ok((program, h_motion.min(h_pto)))
 }
 
 /// `v` at order 0, 0 above: a constant term of a series.
 #[inline(always)]
-pub fn at_order_0(k: usize, v: f64) -> f64 {
-    if k == 0 { v } else { 0.0 }
+pub fn at_order_0<L: Lane>(k: usize, v: f64) -> L {
+    L::splat(if k == 0 { v } else { 0.0 })
 }
 
 /// `Σ_i a_i b_{n−1−i}` over two slices of one length n (the reversed dot product every
@@ -246,12 +421,13 @@ pub fn at_order_0(k: usize, v: f64) -> f64 {
 /// one sum was the series programs' bottleneck (each addition waiting for the last; 55 %
 /// of a Taylor run's time), and the slices have no bounds checks left inside.
 #[inline(always)]
-pub fn dot_reversed(a: &[f64], b: &[f64]) -> f64 {
+pub fn dot_reversed<L: Lane>(a: &[L], b: &[L]) -> L {
     debug_assert_eq!(a.len(), b.len());
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     // Four named sums (no array indexed at run time, so they stay in registers).
-    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    let zero = L::splat(0.0);
+    let (mut s0, mut s1, mut s2, mut s3) = (zero, zero, zero, zero);
     let mut ca = a.chunks_exact(4);
     let mut cb = b.rchunks_exact(4);
     for (x, y) in (&mut ca).zip(&mut cb) {
@@ -260,24 +436,24 @@ pub fn dot_reversed(a: &[f64], b: &[f64]) -> f64 {
         s2 += x[2] * y[1];
         s3 += x[3] * y[0];
     }
-    let mut tail = 0.0;
+    let mut tail = zero;
     for (x, y) in ca.remainder().iter().zip(cb.remainder().iter().rev()) {
-        tail += x * y;
+        tail += *x * *y;
     }
     ((s0 + s1) + (s2 + s3)) + tail
 }
 
 /// Order k of `a·b`: `Σ_{j=0..k} a_j b_{k−j}`.
 #[inline(always)]
-pub fn cauchy(a: &Coefficients, b: &Coefficients, k: usize) -> f64 {
+pub fn cauchy<L: Lane>(a: &Series<L>, b: &Series<L>, k: usize) -> L {
     dot_reversed(&a[..=k], &b[..=k])
 }
 
 /// Order k of `a²`, by the symmetric half of the Cauchy sum.
 #[inline(always)]
-pub fn square(a: &Coefficients, k: usize) -> f64 {
+pub fn square<L: Lane>(a: &Series<L>, k: usize) -> L {
     let h = k.div_ceil(2);
-    let mut s = 2.0 * dot_reversed(&a[..h], &a[k + 1 - h..=k]);
+    let mut s = dot_reversed(&a[..h], &a[k + 1 - h..=k]) * 2.0;
     if k.is_multiple_of(2) {
         s += a[k / 2] * a[k / 2];
     }
@@ -286,15 +462,15 @@ pub fn square(a: &Coefficients, k: usize) -> f64 {
 
 /// Order k of `q = n/d` given `q_0…q_{k−1}`: `(n_k − Σ_{j<k} q_j d_{k−j}) / d_0`.
 #[inline(always)]
-pub fn quotient(n: &Coefficients, d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
+pub fn quotient<L: Lane>(n: &Series<L>, d: &Series<L>, q: &Series<L>, k: usize) -> L {
     (n[k] - dot_reversed(&q[..k], &d[1..=k])) / d[0]
 }
 
 /// Order k of `q = 1/d` given `q_0…q_{k−1}`.
 #[inline(always)]
-pub fn reciprocal(d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
+pub fn reciprocal<L: Lane>(d: &Series<L>, q: &Series<L>, k: usize) -> L {
     if k == 0 {
-        return 1.0 / d[0];
+        return L::splat(1.0) / d[0];
     }
     -dot_reversed(&q[..k], &d[1..=k]) / d[0]
 }
@@ -302,7 +478,7 @@ pub fn reciprocal(d: &Coefficients, q: &Coefficients, k: usize) -> f64 {
 /// Order k of the pair `(sin a, cos a)` in slots `s` and `c`, from slot `a`:
 /// `s_k = (1/k) Σ_{j=1..k} j a_j c_{k−j}`, `c_k = −(1/k) Σ_{j=1..k} j a_j s_{k−j}`.
 #[inline(always)]
-pub fn sin_cos(slots: &mut [Coefficients], a: usize, s: usize, c: usize, k: usize) {
+pub fn sin_cos<L: Lane>(slots: &mut [Series<L>], a: usize, s: usize, c: usize, k: usize) {
     if k == 0 {
         let (sn, cs) = slots[a][0].sin_cos();
         slots[s][0] = sn;
@@ -317,21 +493,22 @@ pub fn sin_cos(slots: &mut [Coefficients], a: usize, s: usize, c: usize, k: usiz
 /// Order k ≥ 1 of `(sin a, cos a)` from the orders below: both weighted sums in one
 /// pass, four partial sums each (as [`dot_reversed`]).
 #[inline(always)]
-pub fn sin_cos_order(a: &[f64], s: &[f64], c: &[f64], k: usize) -> (f64, f64) {
+pub fn sin_cos_order<L: Lane>(a: &[L], s: &[L], c: &[L], k: usize) -> (L, L) {
     // a[i] is a_{i+1} (weight i + 1), paired with s[k−1−i] and c[k−1−i].
     let (a, s, c) = (&a[1..=k], &s[..k], &c[..k]);
-    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
-    let (mut c0, mut c1, mut c2, mut c3) = (0.0, 0.0, 0.0, 0.0);
+    let zero = L::splat(0.0);
+    let (mut s0, mut s1, mut s2, mut s3) = (zero, zero, zero, zero);
+    let (mut c0, mut c1, mut c2, mut c3) = (zero, zero, zero, zero);
     let mut ca = a.chunks_exact(4);
     let mut cs = s.rchunks_exact(4);
     let mut cc = c.rchunks_exact(4);
     let mut w = 1.0;
     for ((x, ys), yc) in (&mut ca).zip(&mut cs).zip(&mut cc) {
         let (j0, j1, j2, j3) = (
-            w * x[0],
-            (w + 1.0) * x[1],
-            (w + 2.0) * x[2],
-            (w + 3.0) * x[3],
+            x[0] * w,
+            x[1] * (w + 1.0),
+            x[2] * (w + 2.0),
+            x[3] * (w + 3.0),
         );
         s0 += j0 * yc[3];
         s1 += j1 * yc[2];
@@ -343,15 +520,15 @@ pub fn sin_cos_order(a: &[f64], s: &[f64], c: &[f64], k: usize) -> (f64, f64) {
         c3 += j3 * ys[0];
         w += 4.0;
     }
-    let (mut st, mut ct) = (0.0, 0.0);
+    let (mut st, mut ct) = (zero, zero);
     let rest = ca.remainder().iter();
     for ((x, ys), yc) in rest
         .zip(cs.remainder().iter().rev())
         .zip(cc.remainder().iter().rev())
     {
-        let j = w * x;
-        st += j * yc;
-        ct += j * ys;
+        let j = *x * w;
+        st += j * *yc;
+        ct += j * *ys;
         w += 1.0;
     }
     let ss = ((s0 + s1) + (s2 + s3)) + st;

@@ -526,8 +526,9 @@ fn scaled(s: f64, slot: TokenStream) -> TokenStream {
     } else if s == -1.0 {
         quote! { -#slot }
     } else {
+        // slot · s (a lane type times a number), the product one case computes as s · slot.
         let v = super::expr::float_literal(s);
-        quote! { #v * #slot }
+        quote! { #slot * #v }
     }
 }
 
@@ -581,8 +582,10 @@ fn helpers(programs: &[&Program]) -> Vec<TokenStream> {
     let needs_constant = uses(|op| matches!(op, Op::Lin { constant, .. } if *constant != 0.0))
         || programs.iter().any(|p| matches!(p.root, Val::Num(_)));
     let mut helpers = vec![
-        quote! { Coefficients },
+        quote! { Lane },
+        quote! { Lanes },
         quote! { MAX_ORDER },
+        quote! { Series },
         quote! { SeriesModel },
     ];
     for (used, name) in [
@@ -609,7 +612,8 @@ fn helpers(programs: &[&Program]) -> Vec<TokenStream> {
     helpers
 }
 
-/// One program as `pub fn NAME(c, k) -> f64` over `SLOTS` slots.
+/// One program as `pub fn NAME<L: Lane>(c, k) -> L` over `SLOTS` slots: for one case
+/// (`f64`) or a batch in lockstep (`Lanes`).
 fn program_function(program: &Program, name: &str, slots: &str, doc: &str) -> TokenStream {
     let stmts = program.ops.iter().map(emit_op);
     let result = match program.root {
@@ -625,9 +629,9 @@ fn program_function(program: &Program, name: &str, slots: &str, doc: &str) -> To
     let (name, slots) = (super::expr::ident(name), super::expr::ident(slots));
     quote! {
         #[doc = #doc]
-        pub fn #name(c: &mut [Coefficients], k: usize) -> f64 {
+        pub fn #name<L: Lane>(c: &mut [Series<L>], k: usize) -> L {
             assert!(k <= MAX_ORDER, "order {k} above MAX_ORDER");
-            let c: &mut [Coefficients; #slots] = (&mut c[..#slots]).try_into().expect("enough slots");
+            let c: &mut [Series<L>; #slots] = (&mut c[..#slots]).try_into().expect("enough slots");
             #(#stmts)*
             #result
         }
@@ -675,9 +679,11 @@ pub fn taylor_file(d: &Derivation) -> TokenStream {
         /// The series of the full model for the Taylor integrator.
         pub const SERIES: SeriesModel = SeriesModel {
             slots: SLOTS,
-            eps_ddot_order,
+            eps_ddot_order: eps_ddot_order::<f64>,
+            eps_ddot_order_lanes: eps_ddot_order::<Lanes>,
             pitch_slots: PITCH_SLOTS,
-            eps_ddot_order_pitch,
+            eps_ddot_order_pitch: eps_ddot_order_pitch::<f64>,
+            eps_ddot_order_pitch_lanes: eps_ddot_order_pitch::<Lanes>,
         };
     }
 }

@@ -177,7 +177,7 @@ pub struct Outcome<const N: usize = 2> {
 
 impl<const N: usize> Outcome<N> {
     /// The outcome of a run that has not moved from `(t0, y0)`.
-    fn at_start(t0: f64, y0: [f64; N]) -> Self {
+    pub(crate) fn at_start(t0: f64, y0: [f64; N]) -> Self {
         Outcome {
             t: t0,
             y: y0,
@@ -190,7 +190,11 @@ impl<const N: usize> Outcome<N> {
 
 /// The time span and initial state every method accepts: finite times, forward
 /// only, a finite initial state.
-fn check_span<const N: usize>(t0: f64, y0: &[f64; N], t_end: f64) -> Result<(), IntegrateError> {
+pub(crate) fn check_span<const N: usize>(
+    t0: f64,
+    y0: &[f64; N],
+    t_end: f64,
+) -> Result<(), IntegrateError> {
     if !t0.is_finite() || !t_end.is_finite() {
         return Err(IntegrateError::InvalidArgument(format!(
             "t0 = {} and t_end = {} must be finite",

@@ -48,7 +48,7 @@ impl Taylor {
         ((-tol.ln() / 2.0 + 1.0).ceil() as usize).clamp(2, MAX_ORDER)
     }
 
-    fn check(&self) -> Result<(), IntegrateError> {
+    pub(crate) fn check(&self) -> Result<(), IntegrateError> {
         for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !(v > 0.0 && v < 1.0) {
                 return Err(IntegrateError::InvalidArgument(format!(
@@ -73,6 +73,79 @@ impl Taylor {
         let radius = |k: usize| (scale / norm(&c[k])).powf(1.0 / k as f64);
         let rho = radius(p - 1).min(radius(p));
         rho * (-2.0 - 0.7 / (p as f64 - 1.0)).exp()
+    }
+}
+
+impl Taylor {
+    /// One step from `(out.t, out.y)` with the series `coeffs` there (valid up to
+    /// `horizon`) towards `t_end`, shown to `observer`: `out` moves to the step's end.
+    /// True when the run is over (at `t_end`, or the observer stopped it).
+    pub(crate) fn advance<const N: usize, O: Observer<N>>(
+        &self,
+        coeffs: &[[f64; N]],
+        horizon: f64,
+        t_end: f64,
+        out: &mut Outcome<N>,
+        observer: &mut O,
+    ) -> Result<bool, IntegrateError> {
+        let (t, y) = (out.t, out.y);
+        if super::interrupt::requested() {
+            return Err(IntegrateError::Interrupted { t });
+        }
+        if out.stats.accepted >= self.max_steps {
+            return Err(IntegrateError::StepBudgetExceeded {
+                t,
+                y: y.to_vec(),
+                max_steps: self.max_steps,
+                t_end,
+            });
+        }
+        if !coeffs.iter().all(finite) {
+            return Err(IntegrateError::non_finite(t, &y, 0.0));
+        }
+        let h_free = self.step_size(&y, coeffs);
+        out.h_next = h_free;
+        let stop = if horizon > t {
+            horizon.min(t_end)
+        } else {
+            t_end
+        };
+        let last = t + h_free >= stop;
+        let t_new = if last { stop } else { t + h_free };
+        let h = t_new - t;
+        if h <= 0.0 || h.is_nan() {
+            let h_min = t.abs() * f64::EPSILON;
+            return Err(IntegrateError::StepSizeUnderflow {
+                t,
+                y: y.to_vec(),
+                h: h_free,
+                h_min,
+            });
+        }
+        let (y_new, f_new) = taylor_polynomial(coeffs, h);
+        if !finite(&y_new) {
+            return Err(IntegrateError::non_finite(t, &y, h));
+        }
+        out.stats.accepted += 1;
+        let at_end = t_new == t_end;
+        let step = Step {
+            t_old: t,
+            t_new,
+            y_old: y,
+            y_new,
+            f_old: coeffs[1],
+            f_new,
+            last: at_end,
+            h,
+            interp: Interp::Taylor { coeffs },
+        };
+        let flow = observer.observe(&step);
+        out.t = t_new;
+        out.y = y_new;
+        if !at_end && flow.is_break() {
+            out.stopped_early = true;
+        }
+        Ok(at_end || flow.is_break())
     }
 }
 
@@ -108,72 +181,11 @@ impl Solver for Taylor {
         if t_end == t0 {
             return Ok(out);
         }
-        let (mut t, mut y) = (t0, y0);
         loop {
-            if super::interrupt::requested() {
-                return Err(IntegrateError::Interrupted { t });
-            }
-            if out.stats.accepted >= self.max_steps {
-                return Err(IntegrateError::StepBudgetExceeded {
-                    t,
-                    y: y.to_vec(),
-                    max_steps: self.max_steps,
-                    t_end,
-                });
-            }
-            let coeffs = &c[..=p];
-            if !coeffs.iter().all(finite) {
-                return Err(IntegrateError::non_finite(t, &y, 0.0));
-            }
-            let h_free = self.step_size(&y, coeffs);
-            out.h_next = h_free;
-            let stop = if horizon > t {
-                horizon.min(t_end)
-            } else {
-                t_end
-            };
-            let last = t + h_free >= stop;
-            let t_new = if last { stop } else { t + h_free };
-            let h = t_new - t;
-            if h <= 0.0 || h.is_nan() {
-                let h_min = t.abs() * f64::EPSILON;
-                return Err(IntegrateError::StepSizeUnderflow {
-                    t,
-                    y: y.to_vec(),
-                    h: h_free,
-                    h_min,
-                });
-            }
-            let (y_new, f_new) = taylor_polynomial(coeffs, h);
-            if !finite(&y_new) {
-                return Err(IntegrateError::non_finite(t, &y, h));
-            }
-            out.stats.accepted += 1;
-            let at_end = t_new == t_end;
-            let step = Step {
-                t_old: t,
-                t_new,
-                y_old: y,
-                y_new,
-                f_old: coeffs[1],
-                f_new,
-                last: at_end,
-                h,
-                interp: Interp::Taylor { coeffs },
-            };
-            let flow = observer.observe(&step);
-            t = t_new;
-            y = y_new;
-            out.t = t;
-            out.y = y;
-            if at_end {
+            if self.advance(&c[..=p], horizon, t_end, &mut out, observer)? {
                 break;
             }
-            if flow.is_break() {
-                out.stopped_early = true;
-                break;
-            }
-            horizon = series(sys, t, &y, &mut c, &mut ws)?;
+            horizon = series(sys, out.t, &out.y, &mut c, &mut ws)?;
             out.stats.rhs_evals += 1;
         }
         Ok(out)

@@ -55,6 +55,7 @@ use crate::integrate::{
 use crate::model::{EquationOfMotion, PlatformMotion};
 use crate::pto::{self, Control, Pto};
 
+pub mod batch;
 pub mod coordinate;
 pub mod switched;
 pub mod tree;
