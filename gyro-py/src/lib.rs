@@ -382,11 +382,11 @@ fn study(py: Python<'_>, spec: Option<PyRef<'_, Spec>>, argv: Vec<String>) -> Py
         let (cli, inv) = cli::parse(&argv).map_err(Failure::Clap)?;
         Invocation::scoped(inv, || match cli.command {
             Command::Regime(mut a) => {
-                a.spec.preloaded = read;
+                a.case.spec.preloaded = read;
                 gyro_sim::cli::regime::json(&a)
             }
             Command::Attractors(mut a) => {
-                a.case.spec.preloaded = read;
+                a.case.harmonic.spec.preloaded = read;
                 gyro_sim::cli::attractors::json(&a, &())
             }
             Command::Continuation(mut a) => {
@@ -402,7 +402,7 @@ fn study(py: Python<'_>, spec: Option<PyRef<'_, Spec>>, argv: Vec<String>) -> Py
                 gyro_sim::cli::heading_sweep::json(&a, &())
             }
             Command::SweepPto(mut a) => {
-                a.spec.preloaded = read;
+                a.case.spec.preloaded = read;
                 gyro_sim::cli::sweep_pto::json(&a, &())
             }
             Command::ChirpMap(mut a) => {

@@ -679,18 +679,9 @@ impl IntegratorArgs {
     pub fn build(&self) -> Result<Integrator, CliError> {
         match self.integrator {
             IntegratorArg::Dop853 => {
-                if self.step.is_some() {
-                    return Err(CliError::Usage(
-                        "--step: expected only with --integrator rk4 (DOP853 chooses its own steps)"
-                            .to_owned(),
-                    ));
-                }
-                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
-                if self.max_steps == 0 {
-                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
-                }
+                let (rtol, atol, max_steps) = self.adaptive("DOP853")?;
                 let mut o = Options::with_tolerances(rtol, atol);
-                o.max_steps = self.max_steps;
+                o.max_steps = max_steps;
                 Ok(Integrator::Dop853(o))
             }
             IntegratorArg::Rk4 => {
@@ -703,21 +694,27 @@ impl IntegratorArgs {
                 Ok(Integrator::Rk4 { step })
             }
             IntegratorArg::Taylor => {
-                if self.step.is_some() {
-                    return Err(CliError::Usage(
-                        "--step: expected only with --integrator rk4 (the Taylor method chooses its own steps)"
-                            .to_owned(),
-                    ));
-                }
-                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
-                if self.max_steps == 0 {
-                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
-                }
+                let (rtol, atol, max_steps) = self.adaptive("the Taylor method")?;
                 let mut t = Taylor::new(rtol, atol);
-                t.max_steps = self.max_steps;
+                t.max_steps = max_steps;
                 Ok(Integrator::Taylor(t))
             }
         }
+    }
+
+    /// The settings of an adaptive `method` (DOP853, the Taylor method), checked: no
+    /// --step (the method chooses its own steps), the tolerances, a step budget ≥ 1.
+    fn adaptive(&self, method: &str) -> Result<(f64, f64, u64), CliError> {
+        if self.step.is_some() {
+            return Err(CliError::Usage(format!(
+                "--step: expected only with --integrator rk4 ({method} chooses its own steps)"
+            )));
+        }
+        let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
+        if self.max_steps == 0 {
+            return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
+        }
+        Ok((rtol, atol, self.max_steps))
     }
 }
 

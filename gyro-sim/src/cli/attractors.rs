@@ -22,13 +22,13 @@ use gyro_engine::studies::{
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Num, Pair, SpecArgs, TreeArgs, damping, num, pair};
+use super::args::{Num, Pair, damping, num, pair};
 use super::budget;
 use super::progress::CaseBar;
-use super::regime::Case;
+use super::regime::{Case, CaseArgs};
 use super::study::{
-    PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power, sig,
-    study_failed, to_json,
+    PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, sig, study_failed,
+    to_json,
 };
 use gyro_plot::studies::attractors::{self as plot, Starts};
 use gyro_plot::studies::{self, Labels};
@@ -70,13 +70,7 @@ pub struct AttractorsArgs {
 #[derive(Debug, Args)]
 pub struct CensusArgs {
     #[command(flatten)]
-    pub spec: SpecArgs,
-
-    #[command(flatten)]
-    pub waves: HarmonicArgs,
-
-    #[command(flatten)]
-    pub tree: TreeArgs,
+    pub harmonic: CaseArgs,
 
     /// PTO damping c_PTO, N m s/rad, ≥ 0 [default: the spec's pto.damping].
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
@@ -93,9 +87,6 @@ pub struct CensusArgs {
 
     #[command(flatten)]
     pub steady: SteadyArgs,
-
-    #[command(flatten)]
-    pub tolerances: ToleranceArgs,
 }
 
 /// A checked census case: the harmonic case, its c_PTO and the ranges of the starts.
@@ -143,14 +134,7 @@ impl CensusArgs {
             (-3.0, 3.0),
             "rad/s",
         )?;
-        let case = Case::new(
-            &self.spec,
-            &self.tree,
-            &self.waves,
-            &self.steady,
-            &self.tolerances,
-            ("attractors", None),
-        )?;
+        let case = Case::new(&self.harmonic, &self.steady, ("attractors", None))?;
         Ok(CensusCase {
             c_pto: c_pto.unwrap_or(case.spec_c_pto),
             case,

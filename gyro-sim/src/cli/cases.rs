@@ -344,9 +344,9 @@ impl Group {
                     (Prepared::PowerMap(p), tree)
                 }
                 Command::SweepPto(mut a) => {
-                    preload(&mut a.spec)?;
+                    preload(&mut a.case.spec)?;
                     let p = sweep_pto::prepare(&a)?;
-                    let tree = std::mem::replace(&mut a.tree, empty_tree());
+                    let tree = std::mem::replace(&mut a.case.tree, empty_tree());
                     (Prepared::SweepPto(p), tree)
                 }
                 Command::ChirpMap(mut a) => {
@@ -356,9 +356,9 @@ impl Group {
                     (Prepared::ChirpMap(p), tree)
                 }
                 Command::Attractors(mut a) => {
-                    preload(&mut a.case.spec)?;
+                    preload(&mut a.case.harmonic.spec)?;
                     let p = attractors::prepare(&a)?;
-                    let tree = std::mem::replace(&mut a.case.tree, empty_tree());
+                    let tree = std::mem::replace(&mut a.case.harmonic.tree, empty_tree());
                     (Prepared::Attractors(p), tree)
                 }
                 _ => unreachable!("the argument vector names {}", study.name()),

@@ -20,8 +20,8 @@ use super::CliError;
 use super::args::{HarmonicArgs, Num, SpecArgs, TreeArgs, WaveArgs, damping, num};
 use super::budget;
 use super::study::{
-    PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power,
-    regime_words, sig, study_failed, to_json,
+    PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, regime_words, sig,
+    study_failed, to_json,
 };
 use super::study_model::{HullSea, load_study_in};
 use gyro_plot::studies::{self, Labels};
@@ -32,13 +32,7 @@ use gyro_plot::studies::{self, Labels};
 #[command(mut_arg("quiet", |a| a.help("No notes on stderr")))]
 pub struct RegimeArgs {
     #[command(flatten)]
-    pub spec: SpecArgs,
-
-    #[command(flatten)]
-    pub waves: HarmonicArgs,
-
-    #[command(flatten)]
-    pub tree: TreeArgs,
+    pub case: CaseArgs,
 
     /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
     /// DEG`) at --period.
@@ -52,9 +46,6 @@ pub struct RegimeArgs {
     #[command(flatten)]
     pub steady: SteadyArgs,
 
-    #[command(flatten)]
-    pub tolerances: ToleranceArgs,
-
     /// Write a PNG (1600×900) of the steady state: dε/dt over the classified window with
     /// the dε/dt_m marked, and the window's phase portrait; the name must end in .png.
     #[arg(long, value_name = "FILE.png")]
@@ -64,7 +55,22 @@ pub struct RegimeArgs {
     pub report: ReportArgs,
 }
 
-/// A checked harmonic case, ready to run: what `regime` and `sweep-pto` share.
+/// The flags of one harmonic case (`regime`, `sweep-pto`, `attractors`, `basins`): the
+/// spec and model, the amplitudes and period, a tree's flags; checked into a [`Case`].
+#[derive(Debug, Args)]
+pub struct CaseArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub waves: HarmonicArgs,
+
+    #[command(flatten)]
+    pub tree: TreeArgs,
+}
+
+/// A checked harmonic case, ready to run: what `regime`, `sweep-pto` and the censuses
+/// share.
 pub struct Case {
     pub equations: StudyModel,
     pub jacobian: Option<Jacobian>,
@@ -86,15 +92,13 @@ impl Case {
     /// `command` that puts a hull with BEM data in regular waves (`None`: it refuses
     /// hulls).
     pub fn new(
-        spec: &SpecArgs,
-        tree: &TreeArgs,
-        waves: &HarmonicArgs,
+        flags: &CaseArgs,
         steady: &SteadyArgs,
-        tol: &ToleranceArgs,
         (command, sea): (&str, Option<&WaveArgs>),
     ) -> Result<Case, CliError> {
+        let CaseArgs { spec, waves, tree } = flags;
         let (excitation, _) = waves.build()?;
-        let options = steady.options(tol)?;
+        let options = steady.options()?;
         check_steady_work(&options, excitation.period())?;
         let sea = sea.map(|waves| HullSea {
             waves,
@@ -199,14 +203,7 @@ fn prepare(args: &RegimeArgs) -> Result<(Case, f64), CliError> {
         .map(|n| damping("--c-pto", n))
         .transpose()?;
     check_plot(args.plot.as_deref(), &[])?;
-    let case = Case::new(
-        &args.spec,
-        &args.tree,
-        &args.waves,
-        &args.steady,
-        &args.tolerances,
-        ("regime", Some(&args.sea)),
-    )?;
+    let case = Case::new(&args.case, &args.steady, ("regime", Some(&args.sea)))?;
     let c_pto = c_pto.unwrap_or(case.spec_c_pto);
     Ok((case, c_pto))
 }

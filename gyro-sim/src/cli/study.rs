@@ -36,7 +36,8 @@ impl ToleranceArgs {
     }
 }
 
-/// The transient, the classified window and the Lyapunov averaging of a steady state.
+/// The transient, the classified window and the Lyapunov averaging of a steady state,
+/// and the tolerances it is integrated with.
 #[derive(Debug, Args)]
 pub struct SteadyArgs {
     /// Forcing periods integrated from rest and discarded before the window.
@@ -67,12 +68,15 @@ pub struct SteadyArgs {
         allow_hyphen_values = true
     )]
     pub lyapunov_periods: usize,
+
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
 }
 
 impl SteadyArgs {
     /// The regime options, with the tolerances.
-    pub fn options(&self, tol: &ToleranceArgs) -> Result<RegimeOptions, CliError> {
-        let (rtol, atol) = tol.values()?;
+    pub fn options(&self) -> Result<RegimeOptions, CliError> {
+        let (rtol, atol) = self.tolerances.values()?;
         let periods = "forcing periods";
         count(
             "--transient-periods",

@@ -28,13 +28,13 @@ use gyro_engine::studies::{
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Pair, SpecArgs, TreeArgs, WaveArgs, pair};
+use super::args::{Pair, WaveArgs, pair};
 use super::budget;
 use super::progress::CaseBar;
-use super::regime::{Case, one_line};
+use super::regime::{Case, CaseArgs, one_line};
 use super::study::{
-    PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power, sig,
-    study_failed, to_json,
+    PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, sig, study_failed,
+    to_json,
 };
 use gyro_engine::studies::Progress;
 use gyro_plot::studies::{self, Labels};
@@ -50,13 +50,7 @@ pub const MAX_RAMP_POINTS: usize = 500;
 #[derive(Debug, Args)]
 pub struct SweepPtoArgs {
     #[command(flatten)]
-    pub spec: SpecArgs,
-
-    #[command(flatten)]
-    pub waves: HarmonicArgs,
-
-    #[command(flatten)]
-    pub tree: TreeArgs,
+    pub case: CaseArgs,
 
     /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
     /// DEG`) at --period.
@@ -93,9 +87,6 @@ pub struct SweepPtoArgs {
 
     #[command(flatten)]
     pub steady: SteadyArgs,
-
-    #[command(flatten)]
-    pub tolerances: ToleranceArgs,
 
     /// Write a PNG (1600×1150): the mean power against c_PTO (the fixed values coloured by
     /// their steady state; with --ramp its moving mean and optimum), and the branch count
@@ -308,14 +299,7 @@ pub fn prepare(args: &SweepPtoArgs) -> Result<Prepared, CliError> {
         )?;
     }
     check_plot(args.plot.as_deref(), &[])?;
-    let case = Case::new(
-        &args.spec,
-        &args.tree,
-        &args.waves,
-        &args.steady,
-        &args.tolerances,
-        ("sweep-pto", Some(&args.sea)),
-    )?;
+    let case = Case::new(&args.case, &args.steady, ("sweep-pto", Some(&args.sea)))?;
     let period = case.excitation.period();
     let o = &case.options;
     let per_case = (o.transient_periods + o.window_periods + o.lyapunov_periods) as f64 * period;
