@@ -93,6 +93,42 @@ pub enum Closed {
     StdoutClosed { rows: u64 },
 }
 
+/// What a run's outputs came to, as its summary and its caller need it.
+pub struct Written {
+    /// CSV rows written.
+    pub rows: u64,
+    /// Whether the CSV went to a regular file (renamed into place): then it gets its
+    /// provenance beside it.
+    pub csv_renamed: bool,
+    /// `--out -` and stdout was closed (`| head`): the run stopped there.
+    pub stdout_closed: bool,
+    /// The samples kept in memory, if they were asked for.
+    pub columns: Option<Columns>,
+}
+
+impl From<Closed> for Written {
+    fn from(closed: Closed) -> Written {
+        match closed {
+            Closed::Done {
+                rows,
+                csv_renamed,
+                columns,
+            } => Written {
+                rows,
+                csv_renamed,
+                stdout_closed: false,
+                columns,
+            },
+            Closed::StdoutClosed { rows } => Written {
+                rows,
+                csv_renamed: false,
+                stdout_closed: true,
+                columns: None,
+            },
+        }
+    }
+}
+
 impl RunOutputs {
     /// Opens `out` (CSV with `extra` columns after the contract's eight) and `plot`
     /// over the run `[t0, t_end]`; with `keep = Some(dt_out)`, the samples (one every

@@ -27,7 +27,7 @@ use super::args::{
     SpecArgs, TreeArgs, WaveArgs, finite, num, positive,
 };
 use super::budget;
-use super::outputs::{Closed, Columns, RunOutputs};
+use super::outputs::{Columns, RunOutputs, Written};
 use super::progress::RunProgress;
 use super::pto_law::{ControlChoice, PtoLawArgs};
 use super::study::{check_output_path, check_stdout_conflict, is_stdout};
@@ -171,18 +171,29 @@ pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> 
         PlatformMotionChoice::Chirp(c) => execute(&plan, c, keep)?,
     };
     let summary = summary(&plan, &report);
-    Ok(Simulated {
-        human: if keep {
-            String::new()
-        } else {
-            human(&plan, &summary)
-        },
-        summary,
-        columns: report.columns,
-        rows: report.rows,
-        csv_renamed: report.csv_renamed,
-        stdout_closed: report.stdout_closed,
-    })
+    Ok(Simulated::new(summary, report.written, keep, |s| {
+        human(&plan, s)
+    }))
+}
+
+impl Simulated {
+    /// A finished run: its `summary`, what it wrote (`written`), its human summary by `human`
+    /// unless `keep` (see [`Simulated::human`]).
+    pub(super) fn new(
+        summary: Summary,
+        written: Written,
+        keep: bool,
+        human: impl FnOnce(&Summary) -> String,
+    ) -> Simulated {
+        Simulated {
+            human: if keep { String::new() } else { human(&summary) },
+            summary,
+            columns: written.columns,
+            rows: written.rows,
+            csv_renamed: written.csv_renamed,
+            stdout_closed: written.stdout_closed,
+        }
+    }
 }
 
 /// The Taylor method's series are generated for the one-coordinate full model only, so
@@ -467,14 +478,8 @@ struct Report {
     metrics: PtoMetrics,
     /// The MPPT law's c_PTO of its last window.
     final_c_pto: Option<f64>,
-    rows: u64,
-    /// Whether the CSV went to a regular file (renamed into place): then it gets its
-    /// provenance beside it.
-    csv_renamed: bool,
     wall_time_s: f64,
-    /// `--out -` and stdout was closed (`| head`): the run stopped there.
-    stdout_closed: bool,
-    columns: Option<Columns>,
+    written: Written,
 }
 
 /// The run itself, monomorphised over the excitation.
@@ -529,15 +534,7 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
     ) {
         metrics.switches = Some(switches);
     }
-    let (rows, csv_renamed, stdout_closed, columns) =
-        match outputs.close(|| labels(plan, &meter))? {
-            Closed::Done {
-                rows,
-                csv_renamed,
-                columns,
-            } => (rows, csv_renamed, false, columns),
-            Closed::StdoutClosed { rows } => (rows, false, true, None),
-        };
+    let written = outputs.close(|| labels(plan, &meter))?.into();
     Ok(Report {
         end,
         mean_w: meter.mean_w(),
@@ -545,11 +542,8 @@ fn execute<E: Excitation>(plan: &Plan, waves: &E, keep: bool) -> Result<Report, 
         energy_j: meter.energy_j(),
         metrics,
         final_c_pto,
-        rows,
-        csv_renamed,
         wall_time_s: started.elapsed().as_secs_f64(),
-        stdout_closed,
-        columns,
+        written,
     })
 }
 
@@ -684,7 +678,7 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
         steps_rejected: r.end.stats.rejected,
         rhs_evaluations: r.end.stats.rhs_evals,
         wall_time_s: r.wall_time_s,
-        rows_written: r.rows,
+        rows_written: r.written.rows,
         out: plan.out.as_ref().map(|p| p.display().to_string()),
         plot: plan.plot.as_ref().map(|p| p.display().to_string()),
         provenance: plan.provenance.clone(),

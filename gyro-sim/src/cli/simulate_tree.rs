@@ -27,7 +27,7 @@ use model_spec::{CoordinateKind, Rotation, Spec};
 
 use super::CliError;
 use super::args::{Named, PlatformMotionChoice, ReadSpec, TreeArgs, finite};
-use super::outputs::{Closed, Columns, RunOutputs};
+use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
 use super::simulate::{
     CheckedFlags, SimulateArgs, Simulated, excitation_text, integrator_text, run_failed, short,
@@ -94,18 +94,9 @@ pub fn run(
     let visitor = Visit { plan: &plan, keep };
     let report = visit_model(a.spec.model, &read, visitor)??;
     let summary = summary(&plan, &report);
-    Ok(Simulated {
-        human: if keep {
-            String::new()
-        } else {
-            human(&plan, &summary)
-        },
-        summary,
-        columns: report.columns,
-        rows: report.rows,
-        csv_renamed: report.csv_renamed,
-        stdout_closed: report.stdout_closed,
-    })
+    Ok(Simulated::new(summary, report.written, keep, |s| {
+        human(&plan, s)
+    }))
 }
 
 /// What a spec of several coordinates needs besides its equations: the coordinates,
@@ -421,11 +412,8 @@ struct TreeReport {
     max_total_w: f64,
     max_reaction_nm: [f64; 3],
     flavour: &'static str,
-    rows: u64,
-    csv_renamed: bool,
-    stdout_closed: bool,
     wall_time_s: f64,
-    columns: Option<Columns>,
+    written: Written,
 }
 
 /// Runs the plan on the model of the spec's structure, of N coordinates.
@@ -606,15 +594,9 @@ where
         TreeRunError::Integrate(e) => run_failed(e),
     })?;
     let total_mean: f64 = meters.iter().map(PowerMeter::mean_w).sum();
-    let (rows, csv_renamed, stdout_closed, columns) =
-        match outputs.close(|| labels(p, model.flavour_name(), total_mean, max_total_w))? {
-            Closed::Done {
-                rows,
-                csv_renamed,
-                columns,
-            } => (rows, csv_renamed, false, columns),
-            Closed::StdoutClosed { rows } => (rows, false, true, None),
-        };
+    let written = outputs
+        .close(|| labels(p, model.flavour_name(), total_mean, max_total_w))?
+        .into();
     Ok(TreeReport {
         end_t: end.t,
         end_q: end.y[..N].to_vec(),
@@ -625,11 +607,8 @@ where
         max_total_w,
         max_reaction_nm,
         flavour: model.flavour_name(),
-        rows,
-        csv_renamed,
-        stdout_closed,
         wall_time_s: started.elapsed().as_secs_f64(),
-        columns,
+        written,
     })
 }
 
@@ -767,7 +746,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         steps_rejected: r.stats.rejected,
         rhs_evaluations: r.stats.rhs_evals,
         wall_time_s: r.wall_time_s,
-        rows_written: r.rows,
+        rows_written: r.written.rows,
         out: p.out.as_ref().map(|x| x.display().to_string()),
         plot: p.plot.as_ref().map(|x| x.display().to_string()),
         provenance: super::provenance(p.source.clone(), p.model.name(), r.flavour),
