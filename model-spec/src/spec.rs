@@ -233,6 +233,23 @@ impl PtoLawKind {
     }
 }
 
+impl std::str::FromStr for PtoLawKind {
+    type Err = String;
+
+    /// The law named as a spec names it ([`PtoLawKind::NAMES`]).
+    fn from_str(s: &str) -> Result<PtoLawKind, String> {
+        PtoLawKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "expected a PTO law ({}), found {s}",
+                    PtoLawKind::NAMES.join(", ")
+                )
+            })
+    }
+}
+
 /// A joint's PTO torque law and its parameters (those the law does not take are refused
 /// by validation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

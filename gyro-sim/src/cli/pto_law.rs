@@ -1,39 +1,46 @@
 //! The PTO torque-law flags (`--pto-law` and its parameters, docs/cli.md §3), checked
 //! into the engine's [`Control`] before any file is read.
 
-use clap::{Args, ValueEnum};
+use clap::Args;
+use clap::builder::TypedValueParser;
 use gyro_engine::pto::{Control, DEFAULT_COULOMB_RATE};
+use model_spec::PtoLawKind;
+
+/// The `--pto-law` choices, the spec's laws (the name `optimize` still uses).
+pub use model_spec::PtoLawKind as LawArg;
 
 use super::CliError;
-use super::args::{Num, num};
+use super::args::{Num, choices, finite, num, positive};
 
-/// `--pto-law` choices (the names of [`Control::name`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum LawArg {
-    /// τ = −c ε̇ (the linear damper).
-    Damper,
-    /// τ = −c ε̇ − k ε (reactive; needs --k-pto).
-    SpringDamper,
-    /// The spring–damper clipped to |τ| ≤ --max-torque.
-    Saturated,
-    /// The spring–damper scaled to |τ ε̇| ≤ --max-power.
-    Rated,
-    /// τ = −c ε̇ − τ_C tanh(ε̇/ω_C) (needs --coulomb-torque).
-    Coulomb,
-    /// The damper, latched (ε held) for --latch-hold s at every stop of the precession.
-    Latching,
-    /// The damper, disengaged for --declutch-time s after every stop of the precession.
-    Declutching,
-    /// Perturb-and-observe MPPT: c_PTO moved by --mppt-step after every --mppt-window s.
-    Mppt,
+/// `--pto-law`: the spec's laws ([`PtoLawKind`]), each with its help line here.
+fn laws() -> impl TypedValueParser<Value = PtoLawKind> {
+    choices(PtoLawKind::ALL.map(|law| {
+        let help = match law {
+            PtoLawKind::Damper => "τ = −c ε̇ (the linear damper)",
+            PtoLawKind::SpringDamper => "τ = −c ε̇ − k ε (reactive; needs --k-pto)",
+            PtoLawKind::Saturated => "The spring–damper clipped to |τ| ≤ --max-torque",
+            PtoLawKind::Rated => "The spring–damper scaled to |τ ε̇| ≤ --max-power",
+            PtoLawKind::Coulomb => "τ = −c ε̇ − τ_C tanh(ε̇/ω_C) (needs --coulomb-torque)",
+            PtoLawKind::Latching => {
+                "The damper, latched (ε held) for --latch-hold s at every stop of the precession"
+            }
+            PtoLawKind::Declutching => {
+                "The damper, disengaged for --declutch-time s after every stop of the precession"
+            }
+            PtoLawKind::Mppt => {
+                "Perturb-and-observe MPPT: c_PTO moved by --mppt-step after every --mppt-window s"
+            }
+        };
+        (law.name(), help)
+    }))
 }
 
 /// The PTO's torque law.
 #[derive(Clone, Debug, Args, Default)]
 pub struct PtoLawArgs {
     /// The PTO torque law [default: the spec's, else damper] (docs/pto.md).
-    #[arg(long, value_enum)]
-    pub pto_law: Option<LawArg>,
+    #[arg(long, value_parser = laws())]
+    pub pto_law: Option<PtoLawKind>,
 
     /// PTO stiffness k_PTO, N m/rad, any sign (spring-damper, saturated, rated) [default:
     /// the spec's, else 0].
@@ -101,20 +108,30 @@ impl PtoLawArgs {
         }
         self.parameters()
             .into_iter()
-            .find_map(|(flag, n)| n.map(|_| flag))
+            .find_map(|(flag, _, n)| n.map(|_| flag))
     }
 
-    fn parameters(&self) -> [(&'static str, Option<&Num>); 9] {
+    /// Each parameter's flag, the spec's name of its field ([`PtoLawKind::fields`]) and
+    /// its value.
+    fn parameters(&self) -> [(&'static str, &'static str, Option<&Num>); 9] {
         [
-            ("--k-pto", self.k_pto.as_ref()),
-            ("--max-torque", self.max_torque.as_ref()),
-            ("--max-power", self.max_power.as_ref()),
-            ("--coulomb-torque", self.coulomb_torque.as_ref()),
-            ("--coulomb-rate", self.coulomb_rate.as_ref()),
-            ("--latch-hold", self.latch_hold.as_ref()),
-            ("--declutch-time", self.declutch_time.as_ref()),
-            ("--mppt-window", self.mppt_window.as_ref()),
-            ("--mppt-step", self.mppt_step.as_ref()),
+            ("--k-pto", "stiffness", self.k_pto.as_ref()),
+            ("--max-torque", "max_torque", self.max_torque.as_ref()),
+            ("--max-power", "max_power", self.max_power.as_ref()),
+            (
+                "--coulomb-torque",
+                "coulomb_torque",
+                self.coulomb_torque.as_ref(),
+            ),
+            ("--coulomb-rate", "coulomb_rate", self.coulomb_rate.as_ref()),
+            ("--latch-hold", "latch_hold", self.latch_hold.as_ref()),
+            (
+                "--declutch-time",
+                "declutch_time",
+                self.declutch_time.as_ref(),
+            ),
+            ("--mppt-window", "mppt_window", self.mppt_window.as_ref()),
+            ("--mppt-step", "mppt_step", self.mppt_step.as_ref()),
         ]
     }
 
@@ -131,19 +148,10 @@ impl PtoLawArgs {
                 )),
             };
         };
-        let takes: &[&str] = match law {
-            LawArg::Damper => &[],
-            LawArg::SpringDamper => &["--k-pto"],
-            LawArg::Saturated => &["--k-pto", "--max-torque"],
-            LawArg::Rated => &["--k-pto", "--max-power"],
-            LawArg::Coulomb => &["--coulomb-torque", "--coulomb-rate"],
-            LawArg::Latching => &["--latch-hold"],
-            LawArg::Declutching => &["--declutch-time"],
-            LawArg::Mppt => &["--mppt-window", "--mppt-step"],
-        };
-        let name = Control::from(law).name();
-        for (flag, n) in self.parameters() {
-            if n.is_some() && !takes.contains(&flag) {
+        let (_, takes) = law.fields();
+        let name = law.name();
+        for (flag, field, n) in self.parameters() {
+            if n.is_some() && !takes.contains(&field) {
                 return Err(CliError::flag(
                     flag,
                     &format!("only the parameters of --pto-law {name}"),
@@ -156,25 +164,25 @@ impl PtoLawArgs {
             None => 0.0,
         };
         let control = match law {
-            LawArg::Damper => Control::Damper,
-            LawArg::SpringDamper => Control::SpringDamper {
+            PtoLawKind::Damper => Control::Damper,
+            PtoLawKind::SpringDamper => Control::SpringDamper {
                 stiffness: required("--k-pto", name, self.k_pto.as_ref(), |n| {
                     finite("--k-pto", n, "a finite stiffness (N m/rad)")
                 })?,
             },
-            LawArg::Saturated => Control::Saturated {
+            PtoLawKind::Saturated => Control::Saturated {
                 stiffness,
                 max_torque: required("--max-torque", name, self.max_torque.as_ref(), |n| {
                     positive("--max-torque", n, "a torque > 0 (N m)")
                 })?,
             },
-            LawArg::Rated => Control::Rated {
+            PtoLawKind::Rated => Control::Rated {
                 stiffness,
                 max_power: required("--max-power", name, self.max_power.as_ref(), |n| {
                     positive("--max-power", n, "a power > 0 (W)")
                 })?,
             },
-            LawArg::Coulomb => Control::Coulomb {
+            PtoLawKind::Coulomb => Control::Coulomb {
                 torque: required(
                     "--coulomb-torque",
                     name,
@@ -186,19 +194,19 @@ impl PtoLawArgs {
                     None => DEFAULT_COULOMB_RATE,
                 },
             },
-            LawArg::Latching => Control::Latching {
+            PtoLawKind::Latching => Control::Latching {
                 hold: required("--latch-hold", name, self.latch_hold.as_ref(), |n| {
                     positive("--latch-hold", n, "a hold time > 0 (s)")
                 })?,
                 latched: false,
             },
-            LawArg::Declutching => Control::Declutching {
+            PtoLawKind::Declutching => Control::Declutching {
                 duration: required("--declutch-time", name, self.declutch_time.as_ref(), |n| {
                     positive("--declutch-time", n, "a time > 0 (s)")
                 })?,
                 declutched: false,
             },
-            LawArg::Mppt => Control::Mppt {
+            PtoLawKind::Mppt => Control::Mppt {
                 window: required("--mppt-window", name, self.mppt_window.as_ref(), |n| {
                     positive("--mppt-window", n, "a window > 0 (s)")
                 })?,
@@ -208,40 +216,6 @@ impl PtoLawArgs {
             },
         };
         Ok(ControlChoice::Given(control))
-    }
-}
-
-impl From<LawArg> for Control {
-    /// The law with placeholder parameters (for its name).
-    fn from(law: LawArg) -> Control {
-        match law {
-            LawArg::Damper => Control::Damper,
-            LawArg::SpringDamper => Control::SpringDamper { stiffness: 0.0 },
-            LawArg::Saturated => Control::Saturated {
-                stiffness: 0.0,
-                max_torque: 1.0,
-            },
-            LawArg::Rated => Control::Rated {
-                stiffness: 0.0,
-                max_power: 1.0,
-            },
-            LawArg::Coulomb => Control::Coulomb {
-                torque: 1.0,
-                rate_scale: 1.0,
-            },
-            LawArg::Latching => Control::Latching {
-                hold: 1.0,
-                latched: false,
-            },
-            LawArg::Declutching => Control::Declutching {
-                duration: 1.0,
-                declutched: false,
-            },
-            LawArg::Mppt => Control::Mppt {
-                window: 1.0,
-                step: 1.0,
-            },
-        }
     }
 }
 
@@ -259,22 +233,6 @@ fn required(
     }
 }
 
-fn finite(flag: &str, n: &Num, expected: &str) -> Result<f64, CliError> {
-    if n.value.is_finite() {
-        Ok(n.value)
-    } else {
-        Err(CliError::flag(flag, expected, &n.text))
-    }
-}
-
-fn positive(flag: &str, n: &Num, expected: &str) -> Result<f64, CliError> {
-    if n.value.is_finite() && n.value > 0.0 {
-        Ok(n.value)
-    } else {
-        Err(CliError::flag(flag, expected, &n.text))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -286,7 +244,7 @@ mod tests {
     #[test]
     fn laws_and_their_parameters() {
         let a = PtoLawArgs {
-            pto_law: Some(LawArg::Saturated),
+            pto_law: Some(PtoLawKind::Saturated),
             k_pto: n("-2e4"),
             max_torque: n("5000"),
             ..PtoLawArgs::default()
@@ -299,7 +257,7 @@ mod tests {
             })
         );
         let c = PtoLawArgs {
-            pto_law: Some(LawArg::Coulomb),
+            pto_law: Some(PtoLawKind::Coulomb),
             coulomb_torque: n("300"),
             ..PtoLawArgs::default()
         };
@@ -328,13 +286,13 @@ mod tests {
         });
         assert!(e.starts_with("--k-pto: expected --pto-law"), "{e}");
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Damper),
+            pto_law: Some(PtoLawKind::Damper),
             max_power: n("1"),
             ..PtoLawArgs::default()
         });
         assert!(e.contains("--max-power with --pto-law damper"), "{e}");
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::SpringDamper),
+            pto_law: Some(PtoLawKind::SpringDamper),
             ..PtoLawArgs::default()
         });
         assert_eq!(
@@ -342,13 +300,13 @@ mod tests {
             "--k-pto: expected a value with --pto-law spring-damper, found none"
         );
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Saturated),
+            pto_law: Some(PtoLawKind::Saturated),
             max_torque: n("-1"),
             ..PtoLawArgs::default()
         });
         assert_eq!(e, "--max-torque: expected a torque > 0 (N m), found -1");
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Latching),
+            pto_law: Some(PtoLawKind::Latching),
             ..PtoLawArgs::default()
         });
         assert_eq!(
@@ -356,19 +314,19 @@ mod tests {
             "--latch-hold: expected a value with --pto-law latching, found none"
         );
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Declutching),
+            pto_law: Some(PtoLawKind::Declutching),
             declutch_time: n("0"),
             ..PtoLawArgs::default()
         });
         assert_eq!(e, "--declutch-time: expected a time > 0 (s), found 0");
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Declutching),
+            pto_law: Some(PtoLawKind::Declutching),
             latch_hold: n("1"),
             ..PtoLawArgs::default()
         });
         assert!(e.contains("--latch-hold with --pto-law declutching"), "{e}");
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Mppt),
+            pto_law: Some(PtoLawKind::Mppt),
             mppt_window: n("10"),
             ..PtoLawArgs::default()
         });
@@ -377,7 +335,7 @@ mod tests {
             "--mppt-step: expected a value with --pto-law mppt, found none"
         );
         let e = err(PtoLawArgs {
-            pto_law: Some(LawArg::Mppt),
+            pto_law: Some(PtoLawKind::Mppt),
             mppt_window: n("-1"),
             mppt_step: n("100"),
             ..PtoLawArgs::default()
@@ -388,7 +346,7 @@ mod tests {
     #[test]
     fn latching_and_declutching_take_their_times() {
         let a = PtoLawArgs {
-            pto_law: Some(LawArg::Latching),
+            pto_law: Some(PtoLawKind::Latching),
             latch_hold: n("0.4"),
             ..PtoLawArgs::default()
         };
@@ -400,7 +358,7 @@ mod tests {
             })
         );
         let d = PtoLawArgs {
-            pto_law: Some(LawArg::Declutching),
+            pto_law: Some(PtoLawKind::Declutching),
             declutch_time: n("1.5"),
             ..PtoLawArgs::default()
         };
