@@ -700,14 +700,7 @@ fn human(plan: &Plan, s: &Summary) -> String {
         format!("  spec        {}", s.spec),
         format!("  excitation  {}", excitation_text(&s.excitation)),
         format!("  PTO         {}", pto_text(&plan.run.pto, plan.c_f)),
-        format!(
-            "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
-            short(s.duration_s),
-            s.steps_accepted,
-            s.steps_rejected,
-            s.rhs_evaluations,
-            short(s.wall_time_s)
-        ),
+        run_line(s),
         format!(
             "  final       t = {} s, ε = {} rad, dε/dt = {} rad/s",
             short(s.final_state.t),
@@ -722,6 +715,18 @@ fn human(plan: &Plan, s: &Summary) -> String {
         metrics_text(s.pto_metrics.as_ref()),
     ]
     .join("\n")
+}
+
+/// The human summary's line of the run's span, step counts and wall time.
+pub(super) fn run_line(s: &Summary) -> String {
+    format!(
+        "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
+        short(s.duration_s),
+        s.steps_accepted,
+        s.steps_rejected,
+        s.rhs_evaluations,
+        short(s.wall_time_s)
+    )
 }
 
 fn metrics_text(m: Option<&PtoMetrics>) -> String {

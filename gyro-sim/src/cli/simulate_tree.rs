@@ -30,7 +30,8 @@ use super::args::{Named, PlatformMotionChoice, ReadSpec, TreeArgs, finite};
 use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
 use super::simulate::{
-    CheckedFlags, SimulateArgs, Simulated, excitation_text, integrator_text, run_failed, short,
+    CheckedFlags, SimulateArgs, Simulated, excitation_text, integrator_text, run_failed, run_line,
+    short,
 };
 
 /// The flags only a spec of several coordinates has: refused on a one-gimbal spec.
@@ -683,14 +684,7 @@ pub(super) fn coordinate_summaries(
 /// The human summary's lines of a run of several coordinates: the run's counts, each
 /// coordinate's end state and power, the total power.
 pub(super) fn run_lines(s: &Summary) -> Vec<String> {
-    let mut lines = vec![format!(
-        "  run         0 → {} s: {} steps accepted, {} rejected, {} RHS evaluations, {} s wall time",
-        short(s.duration_s),
-        s.steps_accepted,
-        s.steps_rejected,
-        s.rhs_evaluations,
-        short(s.wall_time_s)
-    )];
+    let mut lines = vec![run_line(s)];
     for c in s.coordinates.iter().flatten() {
         let power = c.pto.as_ref().map_or(String::new(), |t| {
             format!(
