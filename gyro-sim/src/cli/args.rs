@@ -58,8 +58,13 @@ pub struct Pair {
 
 /// Clap value parser of [`Pair`].
 pub fn pair(s: &str) -> Result<Pair, String> {
-    let err = || "expected two numbers A:B".to_owned();
-    let (a, b) = s.split_once(':').ok_or_else(err)?;
+    two_numbers(s, ':', "expected two numbers A:B")
+}
+
+/// Two numbers separated by `sep` as a [`Pair`]; `expected` is the error otherwise.
+pub fn two_numbers(s: &str, sep: char, expected: &str) -> Result<Pair, String> {
+    let err = || expected.to_owned();
+    let (a, b) = s.split_once(sep).ok_or_else(err)?;
     let a = a.trim().parse::<f64>().map_err(|_| err())?;
     let b = b.trim().parse::<f64>().map_err(|_| err())?;
     Ok(Pair {
@@ -799,6 +804,15 @@ impl WaveArgs {
             ("--waves", self.waves.is_some()),
             ("--wave-height", self.wave_height.is_some()),
             ("--heading", self.heading.is_some()),
+        ]
+        .into_iter()
+        .chain(self.jonswap_flags())
+        .find_map(|(flag, given)| (given && flag != skip).then_some(flag))
+    }
+
+    /// The flags of JONSWAP seas only, and whether each was given.
+    fn jonswap_flags(&self) -> [(&'static str, bool); 6] {
+        [
             ("--hs", self.hs.is_some()),
             ("--tp", self.tp.is_some()),
             ("--gamma", self.gamma.is_some()),
@@ -806,8 +820,6 @@ impl WaveArgs {
             ("--seed", self.seed.is_some()),
             ("--components", self.components.is_some()),
         ]
-        .into_iter()
-        .find_map(|(flag, given)| (given && flag != skip).then_some(flag))
     }
 
     /// The sea: `period` is --period's (regular waves); `band` the BEM data's frequencies.
@@ -819,26 +831,12 @@ impl WaveArgs {
             None => 0.0,
         };
         let kind = self.waves.as_deref().unwrap_or("regular");
-        let refuse = |flags: &[(&'static str, bool)], kind: &str| -> Result<(), CliError> {
-            match flags.iter().find(|(_, g)| *g) {
-                Some((flag, _)) => Err(CliError::Usage(format!(
-                    "{flag}: expected with --waves jonswap only, found --waves {kind}"
-                ))),
-                None => Ok(()),
-            }
-        };
         if kind == "regular" {
-            refuse(
-                &[
-                    ("--hs", self.hs.is_some()),
-                    ("--tp", self.tp.is_some()),
-                    ("--gamma", self.gamma.is_some()),
-                    ("--spreading", self.spreading.is_some()),
-                    ("--seed", self.seed.is_some()),
-                    ("--components", self.components.is_some()),
-                ],
-                kind,
-            )?;
+            if let Some((flag, _)) = self.jonswap_flags().into_iter().find(|(_, g)| *g) {
+                return Err(CliError::Usage(format!(
+                    "{flag}: expected with --waves jonswap only, found --waves {kind}"
+                )));
+            }
             let h = match &self.wave_height {
                 Some(h) => finite("--wave-height", h, "a wave height ≥ 0 in m")?,
                 None => 1.0,

@@ -25,7 +25,9 @@ use gyro_engine::studies::{AttractorOptions, RegimeOptions, StudyError, attracto
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, MAX_AMPLITUDE_DEG, Num, Pair, SpecArgs, choices, damping, num};
+use super::args::{
+    HarmonicArgs, MAX_AMPLITUDE_DEG, Num, Pair, SpecArgs, choices, damping, num, two_numbers,
+};
 use super::budget;
 use super::progress::CaseBar;
 use super::study::{PlotFile, ReportArgs, check_plot, emit, emit_json, sig, study_failed, to_json};
@@ -39,15 +41,7 @@ fn parameters() -> impl clap::builder::TypedValueParser<Value = Parameter> {
 
 /// Two numbers `A,B` as typed (`--from-state 0.5,-1`).
 fn state(s: &str) -> Result<Pair, String> {
-    let err = || "expected two numbers ε0,ε̇0".to_owned();
-    let (a, b) = s.split_once(',').ok_or_else(err)?;
-    let a = a.trim().parse::<f64>().map_err(|_| err())?;
-    let b = b.trim().parse::<f64>().map_err(|_| err())?;
-    Ok(Pair {
-        a,
-        b,
-        text: s.to_owned(),
-    })
+    two_numbers(s, ',', "expected two numbers ε0,ε̇0")
 }
 
 /// The flags of `gyro-sim continuation`.
