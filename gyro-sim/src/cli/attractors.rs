@@ -25,7 +25,7 @@ use super::CliError;
 use super::args::{Num, Pair, damping, num, pair};
 use super::budget;
 use super::progress::CaseBar;
-use super::regime::{Case, CaseArgs};
+use super::regime::{Case, CaseArgs, CaseJson, SteadyJson};
 use super::study::{
     PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, sig, study_failed,
     to_json,
@@ -197,37 +197,27 @@ impl CensusCase {
 /// What `attractors --json` and `basins --json` print before their own fields.
 #[derive(Serialize)]
 pub struct CensusJson<'a> {
-    model: &'static str,
-    spec: &'a str,
-    /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    coordinate: Option<&'a str>,
-    amplitude_deg: [f64; 3],
+    // A census refuses hulls: its `waves` is none.
+    #[serde(flatten)]
+    case: CaseJson<'a>,
     period_s: f64,
     c_pto: f64,
     eps0_range: [f64; 2],
     eps_dot0_range: [f64; 2],
-    transient_periods: usize,
-    window_periods: usize,
-    lyapunov_periods: usize,
+    #[serde(flatten)]
+    steady: SteadyJson,
 }
 
 impl<'a> CensusJson<'a> {
     /// The case's fields.
     pub fn of(c: &'a CensusCase) -> Self {
-        let o = &c.case.options;
         CensusJson {
-            model: c.case.equations.name(),
-            spec: &c.case.spec_origin,
-            coordinate: c.case.coordinate.as_deref(),
-            amplitude_deg: c.case.amplitude_deg,
+            case: c.case.json(),
             period_s: c.case.excitation.period(),
             c_pto: c.c_pto,
             eps0_range: [c.eps0_range.0, c.eps0_range.1],
             eps_dot0_range: [c.eps_dot0_range.0, c.eps_dot0_range.1],
-            transient_periods: o.transient_periods,
-            window_periods: o.window_periods,
-            lyapunov_periods: o.lyapunov_periods,
+            steady: c.case.steady_json(),
         }
     }
 }

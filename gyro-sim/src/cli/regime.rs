@@ -175,9 +175,9 @@ fn check_steady_work(o: &RegimeOptions, period: f64) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `gyro-sim regime --json`: the report (the fields of docs/cli.md §4) and the case.
+/// The case at the head of a `--json` output (`regime`, `sweep-pto`, the censuses).
 #[derive(Serialize)]
-struct RegimeJson<'a> {
+pub struct CaseJson<'a> {
     model: &'static str,
     spec: &'a str,
     /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
@@ -187,9 +187,46 @@ struct RegimeJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     waves: Option<&'a gyro_engine::output::WavesSummary>,
     amplitude_deg: [f64; 3],
+}
+
+/// A steady state's periods in a `--json` output.
+#[derive(Serialize)]
+pub struct SteadyJson {
     transient_periods: usize,
     window_periods: usize,
     lyapunov_periods: usize,
+}
+
+impl Case {
+    /// The case's fields at the head of a `--json` output.
+    pub fn json(&self) -> CaseJson<'_> {
+        CaseJson {
+            model: self.equations.name(),
+            spec: &self.spec_origin,
+            coordinate: self.coordinate.as_deref(),
+            waves: self.sea.as_ref(),
+            amplitude_deg: self.amplitude_deg,
+        }
+    }
+
+    /// The steady state's periods, for a `--json` output.
+    pub fn steady_json(&self) -> SteadyJson {
+        let o = &self.options;
+        SteadyJson {
+            transient_periods: o.transient_periods,
+            window_periods: o.window_periods,
+            lyapunov_periods: o.lyapunov_periods,
+        }
+    }
+}
+
+/// `gyro-sim regime --json`: the report (the fields of docs/cli.md §4) and the case.
+#[derive(Serialize)]
+struct RegimeJson<'a> {
+    #[serde(flatten)]
+    case: CaseJson<'a>,
+    #[serde(flatten)]
+    steady: SteadyJson,
     #[serde(flatten)]
     report: &'a RegimeReport,
     provenance: &'a gyro_engine::provenance::Provenance,
@@ -210,14 +247,8 @@ fn prepare(args: &RegimeArgs) -> Result<(Case, f64), CliError> {
 
 fn report_json<'a>(case: &'a Case, report: &'a RegimeReport) -> RegimeJson<'a> {
     RegimeJson {
-        model: case.equations.name(),
-        spec: &case.spec_origin,
-        coordinate: case.coordinate.as_deref(),
-        waves: case.sea.as_ref(),
-        amplitude_deg: case.amplitude_deg,
-        transient_periods: case.options.transient_periods,
-        window_periods: case.options.window_periods,
-        lyapunov_periods: case.options.lyapunov_periods,
+        case: case.json(),
+        steady: case.steady_json(),
         report,
         provenance: &case.provenance,
     }

@@ -31,7 +31,7 @@ use super::CliError;
 use super::args::{Pair, WaveArgs, pair};
 use super::budget;
 use super::progress::CaseBar;
-use super::regime::{Case, CaseArgs, one_line};
+use super::regime::{Case, CaseArgs, CaseJson, SteadyJson, one_line};
 use super::study::{
     PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, sig, study_failed,
     to_json,
@@ -238,21 +238,13 @@ pub struct RampJson<'a> {
 /// serialized form (the engine's, or result lines' spliced verbatim by `merge`).
 #[derive(Serialize)]
 pub struct SweepJson<'a, P, R> {
-    model: &'static str,
-    spec: &'a str,
-    /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    coordinate: Option<&'a str>,
-    /// A hull's regular waves.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    waves: Option<&'a gyro_engine::output::WavesSummary>,
-    amplitude_deg: [f64; 3],
+    #[serde(flatten)]
+    case: CaseJson<'a>,
     period_s: f64,
     c_range: [f64; 2],
     steps: usize,
-    transient_periods: usize,
-    window_periods: usize,
-    lyapunov_periods: usize,
+    #[serde(flatten)]
+    steady: SteadyJson,
     points: &'a [P],
     optimum: Option<OptimumJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -395,17 +387,11 @@ impl Prepared {
     ) -> SweepJson<'a, P, R> {
         let case = &self.case;
         SweepJson {
-            model: case.equations.name(),
-            spec: &case.spec_origin,
-            coordinate: case.coordinate.as_deref(),
-            waves: case.sea.as_ref(),
-            amplitude_deg: case.amplitude_deg,
+            case: case.json(),
             period_s: case.excitation.period(),
             c_range: [self.c_range.0, self.c_range.1],
             steps: self.values.len(),
-            transient_periods: case.options.transient_periods,
-            window_periods: case.options.window_periods,
-            lyapunov_periods: case.options.lyapunov_periods,
+            steady: case.steady_json(),
             points,
             optimum: optimum.map(|o| OptimumJson::new(o, bounds)),
             provenance: &case.provenance,
