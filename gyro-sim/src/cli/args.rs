@@ -58,8 +58,13 @@ pub struct Pair {
 
 /// Clap value parser of [`Pair`].
 pub fn pair(s: &str) -> Result<Pair, String> {
-    let err = || "expected two numbers A:B".to_owned();
-    let (a, b) = s.split_once(':').ok_or_else(err)?;
+    two_numbers(s, ':', "expected two numbers A:B")
+}
+
+/// Two numbers separated by `sep` as a [`Pair`]; `expected` is the error otherwise.
+pub fn two_numbers(s: &str, sep: char, expected: &str) -> Result<Pair, String> {
+    let err = || expected.to_owned();
+    let (a, b) = s.split_once(sep).ok_or_else(err)?;
     let a = a.trim().parse::<f64>().map_err(|_| err())?;
     let b = b.trim().parse::<f64>().map_err(|_| err())?;
     Ok(Pair {
@@ -679,18 +684,9 @@ impl IntegratorArgs {
     pub fn build(&self) -> Result<Integrator, CliError> {
         match self.integrator {
             IntegratorArg::Dop853 => {
-                if self.step.is_some() {
-                    return Err(CliError::Usage(
-                        "--step: expected only with --integrator rk4 (DOP853 chooses its own steps)"
-                            .to_owned(),
-                    ));
-                }
-                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
-                if self.max_steps == 0 {
-                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
-                }
+                let (rtol, atol, max_steps) = self.adaptive("DOP853")?;
                 let mut o = Options::with_tolerances(rtol, atol);
-                o.max_steps = self.max_steps;
+                o.max_steps = max_steps;
                 Ok(Integrator::Dop853(o))
             }
             IntegratorArg::Rk4 => {
@@ -703,21 +699,27 @@ impl IntegratorArgs {
                 Ok(Integrator::Rk4 { step })
             }
             IntegratorArg::Taylor => {
-                if self.step.is_some() {
-                    return Err(CliError::Usage(
-                        "--step: expected only with --integrator rk4 (the Taylor method chooses its own steps)"
-                            .to_owned(),
-                    ));
-                }
-                let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
-                if self.max_steps == 0 {
-                    return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
-                }
+                let (rtol, atol, max_steps) = self.adaptive("the Taylor method")?;
                 let mut t = Taylor::new(rtol, atol);
-                t.max_steps = self.max_steps;
+                t.max_steps = max_steps;
                 Ok(Integrator::Taylor(t))
             }
         }
+    }
+
+    /// The settings of an adaptive `method` (DOP853, the Taylor method), checked: no
+    /// --step (the method chooses its own steps), the tolerances, a step budget ≥ 1.
+    fn adaptive(&self, method: &str) -> Result<(f64, f64, u64), CliError> {
+        if self.step.is_some() {
+            return Err(CliError::Usage(format!(
+                "--step: expected only with --integrator rk4 ({method} chooses its own steps)"
+            )));
+        }
+        let (rtol, atol) = tolerances(&self.rtol, &self.atol)?;
+        if self.max_steps == 0 {
+            return Err(CliError::flag("--max-steps", "at least 1 step", "0"));
+        }
+        Ok((rtol, atol, self.max_steps))
     }
 }
 
@@ -802,6 +804,15 @@ impl WaveArgs {
             ("--waves", self.waves.is_some()),
             ("--wave-height", self.wave_height.is_some()),
             ("--heading", self.heading.is_some()),
+        ]
+        .into_iter()
+        .chain(self.jonswap_flags())
+        .find_map(|(flag, given)| (given && flag != skip).then_some(flag))
+    }
+
+    /// The flags of JONSWAP seas only, and whether each was given.
+    fn jonswap_flags(&self) -> [(&'static str, bool); 6] {
+        [
             ("--hs", self.hs.is_some()),
             ("--tp", self.tp.is_some()),
             ("--gamma", self.gamma.is_some()),
@@ -809,8 +820,6 @@ impl WaveArgs {
             ("--seed", self.seed.is_some()),
             ("--components", self.components.is_some()),
         ]
-        .into_iter()
-        .find_map(|(flag, given)| (given && flag != skip).then_some(flag))
     }
 
     /// The sea: `period` is --period's (regular waves); `band` the BEM data's frequencies.
@@ -822,26 +831,12 @@ impl WaveArgs {
             None => 0.0,
         };
         let kind = self.waves.as_deref().unwrap_or("regular");
-        let refuse = |flags: &[(&'static str, bool)], kind: &str| -> Result<(), CliError> {
-            match flags.iter().find(|(_, g)| *g) {
-                Some((flag, _)) => Err(CliError::Usage(format!(
-                    "{flag}: expected with --waves jonswap only, found --waves {kind}"
-                ))),
-                None => Ok(()),
-            }
-        };
         if kind == "regular" {
-            refuse(
-                &[
-                    ("--hs", self.hs.is_some()),
-                    ("--tp", self.tp.is_some()),
-                    ("--gamma", self.gamma.is_some()),
-                    ("--spreading", self.spreading.is_some()),
-                    ("--seed", self.seed.is_some()),
-                    ("--components", self.components.is_some()),
-                ],
-                kind,
-            )?;
+            if let Some((flag, _)) = self.jonswap_flags().into_iter().find(|(_, g)| *g) {
+                return Err(CliError::Usage(format!(
+                    "{flag}: expected with --waves jonswap only, found --waves {kind}"
+                )));
+            }
             let h = match &self.wave_height {
                 Some(h) => finite("--wave-height", h, "a wave height ≥ 0 in m")?,
                 None => 1.0,

@@ -28,13 +28,13 @@ use gyro_engine::studies::{
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Pair, SpecArgs, TreeArgs, WaveArgs, pair};
+use super::args::{Pair, WaveArgs, pair};
 use super::budget;
 use super::progress::CaseBar;
-use super::regime::{Case, one_line};
+use super::regime::{Case, CaseArgs, CaseJson, SteadyJson, one_line};
 use super::study::{
-    PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power, sig,
-    study_failed, to_json,
+    PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, sig, study_failed,
+    to_json,
 };
 use gyro_engine::studies::Progress;
 use gyro_plot::studies::{self, Labels};
@@ -50,13 +50,7 @@ pub const MAX_RAMP_POINTS: usize = 500;
 #[derive(Debug, Args)]
 pub struct SweepPtoArgs {
     #[command(flatten)]
-    pub spec: SpecArgs,
-
-    #[command(flatten)]
-    pub waves: HarmonicArgs,
-
-    #[command(flatten)]
-    pub tree: TreeArgs,
+    pub case: CaseArgs,
 
     /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
     /// DEG`) at --period.
@@ -93,9 +87,6 @@ pub struct SweepPtoArgs {
 
     #[command(flatten)]
     pub steady: SteadyArgs,
-
-    #[command(flatten)]
-    pub tolerances: ToleranceArgs,
 
     /// Write a PNG (1600×1150): the mean power against c_PTO (the fixed values coloured by
     /// their steady state; with --ramp its moving mean and optimum), and the branch count
@@ -247,21 +238,13 @@ pub struct RampJson<'a> {
 /// serialized form (the engine's, or result lines' spliced verbatim by `merge`).
 #[derive(Serialize)]
 pub struct SweepJson<'a, P, R> {
-    model: &'static str,
-    spec: &'a str,
-    /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    coordinate: Option<&'a str>,
-    /// A hull's regular waves.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    waves: Option<&'a gyro_engine::output::WavesSummary>,
-    amplitude_deg: [f64; 3],
+    #[serde(flatten)]
+    case: CaseJson<'a>,
     period_s: f64,
     c_range: [f64; 2],
     steps: usize,
-    transient_periods: usize,
-    window_periods: usize,
-    lyapunov_periods: usize,
+    #[serde(flatten)]
+    steady: SteadyJson,
     points: &'a [P],
     optimum: Option<OptimumJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -308,14 +291,7 @@ pub fn prepare(args: &SweepPtoArgs) -> Result<Prepared, CliError> {
         )?;
     }
     check_plot(args.plot.as_deref(), &[])?;
-    let case = Case::new(
-        &args.spec,
-        &args.tree,
-        &args.waves,
-        &args.steady,
-        &args.tolerances,
-        ("sweep-pto", Some(&args.sea)),
-    )?;
+    let case = Case::new(&args.case, &args.steady, ("sweep-pto", Some(&args.sea)))?;
     let period = case.excitation.period();
     let o = &case.options;
     let per_case = (o.transient_periods + o.window_periods + o.lyapunov_periods) as f64 * period;
@@ -411,17 +387,11 @@ impl Prepared {
     ) -> SweepJson<'a, P, R> {
         let case = &self.case;
         SweepJson {
-            model: case.equations.name(),
-            spec: &case.spec_origin,
-            coordinate: case.coordinate.as_deref(),
-            waves: case.sea.as_ref(),
-            amplitude_deg: case.amplitude_deg,
+            case: case.json(),
             period_s: case.excitation.period(),
             c_range: [self.c_range.0, self.c_range.1],
             steps: self.values.len(),
-            transient_periods: case.options.transient_periods,
-            window_periods: case.options.window_periods,
-            lyapunov_periods: case.options.lyapunov_periods,
+            steady: case.steady_json(),
             points,
             optimum: optimum.map(|o| OptimumJson::new(o, bounds)),
             provenance: &case.provenance,
