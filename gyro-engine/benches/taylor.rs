@@ -72,5 +72,38 @@ fn chirp(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, chirp);
+/// Four chirps (4°, 8°, 12°, 16°, c_PTO 0), one at a time against one batch of four lanes
+/// (`simulate::batch::run_batch`): what `chirp-map` runs.
+fn batch(c: &mut Criterion) {
+    let (model, _) = setup();
+    let chirps: Vec<Chirp> = [4.0, 8.0, 12.0, 16.0f64]
+        .iter()
+        .map(|a| common::chirp_at(a.to_radians()))
+        .collect();
+    let cfg = RunConfig::new(DURATION, PtoLaw::Constant(0.0))
+        .with_integrator(Integrator::Taylor(Taylor::new(TOL, TOL)));
+    let mut g = c.benchmark_group("taylor_four_chirps_30000s");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(1));
+    g.bench_function("one_at_a_time", |b| {
+        b.iter(|| {
+            for w in &chirps {
+                let o = simulate::run(&model, w, &cfg, &mut NoObserver).expect("the run succeeds");
+                black_box(o.y);
+            }
+        })
+    });
+    let cases: Vec<(&Chirp, RunConfig)> = chirps.iter().map(|w| (w, cfg)).collect();
+    g.bench_function("batch_of_4", |b| {
+        b.iter(|| {
+            let mut obs = [NoObserver; 4];
+            let r = simulate::batch::run_batch(&model, &cases, &mut obs).expect("a batch");
+            black_box(r.len())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, chirp, batch);
 criterion_main!(benches);

@@ -17,15 +17,20 @@ pub fn chirp_case() -> (Equations, Chirp) {
     let spec = Spec::default_spec();
     let model = Equations::new(&spec, "default", ModelKind::Full).expect("default spec fits");
     assert_eq!(model.flavour_name(), "specialised");
-    let chirp = Chirp::new(
-        [0.0, 8f64.to_radians(), 0.0],
+    (model, chirp_at(8f64.to_radians()))
+}
+
+/// The paper's up-chirp (15 s to 3 s over [`DURATION`], frequency linear) at pitch
+/// amplitude `pitch` (rad).
+pub fn chirp_at(pitch: f64) -> Chirp {
+    Chirp::new(
+        [0.0, pitch, 0.0],
         (3.0, 15.0),
         DURATION,
         Direction::Up,
         Sweep::Frequency,
     )
-    .expect("valid chirp");
-    (model, chirp)
+    .expect("valid chirp")
 }
 
 /// A fixed stream of uniform numbers in `[lo, hi)` (a 64-bit LCG: the same points in

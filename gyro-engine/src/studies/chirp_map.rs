@@ -9,10 +9,14 @@ use crate::analysis::{
     boundaries_by_cycles,
 };
 use crate::excitation::{Chirp, Direction, Excitation, Sweep};
-use crate::integrate::Step;
+use crate::integrate::{Observer, Step};
+use crate::model::EquationOfMotion;
 use crate::pto::PtoLaw;
-use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
+use crate::series::LANES;
+use crate::simulate::batch::run_batch;
+use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
+use std::ops::ControlFlow;
 
 /// Settings of a chirp study.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,13 +106,14 @@ pub struct ChirpResponse {
     pub strobe: Vec<SeriesPoint>,
 }
 
-/// The response of `model` to a pitch chirp of `amplitude_deg`.
-pub fn chirp_response<R: OneCoordinate + ?Sized>(
-    model: &R,
+/// The pitch chirp of `amplitude_deg` and the run along it (by the Taylor method where
+/// `equation`, the model's one-coordinate equation if it is one, has series).
+fn chirp_case(
+    equation: Option<&(dyn EquationOfMotion + Sync)>,
     amplitude_deg: f64,
     direction: Direction,
     opts: &ChirpMapOptions,
-) -> Result<ChirpResponse, StudyError> {
+) -> Result<(Chirp, RunConfig), StudyError> {
     let amplitude = [0.0, amplitude_deg.to_radians(), 0.0];
     let chirp = Chirp::new(
         amplitude,
@@ -118,57 +123,130 @@ pub fn chirp_response<R: OneCoordinate + ?Sized>(
         opts.sweep,
     )?;
     let pto = PtoLaw::Constant(opts.c_pto);
-    let integrator = study_integrator(model.equation(), &chirp, &pto.into(), opts.rtol, opts.atol);
+    let integrator = study_integrator(equation, &chirp, &pto.into(), opts.rtol, opts.atol);
     let cfg = RunConfig::new(opts.duration, pto).with_integrator(integrator);
-    let marks = chirp.pitch_maxima(0.0, opts.duration);
-    let bounds = boundaries_by_cycles(&marks, opts.window_cycles);
-    let c = opts.c_pto;
-    let mut windows = WindowAnalyzer::for_excitation(&chirp, bounds, |_| c);
-    let mut extrema = ExtremaTracker::new();
-    let mut strobe = StroboscopicSampler::new(if opts.keep_series { marks } else { Vec::new() });
-    model.run_coordinate(&chirp, &cfg, &mut |step: &Step<'_>| {
-        if opts.keep_series {
-            let _ = extrema.observe(step);
-            let _ = strobe.observe(step);
+    Ok((chirp, cfg))
+}
+
+/// A function of time (c_PTO, the forcing period) boxed for a window analyser.
+type TimeFn<'a> = Box<dyn Fn(f64) -> f64 + 'a>;
+
+/// What a chirp's run is watched for: its windows, and the raw series when kept.
+struct Analysis<'e> {
+    chirp: &'e Chirp,
+    keep_series: bool,
+    windows: WindowAnalyzer<TimeFn<'static>, TimeFn<'e>>,
+    extrema: ExtremaTracker,
+    strobe: StroboscopicSampler,
+}
+
+impl<'e> Analysis<'e> {
+    fn new(chirp: &'e Chirp, opts: &ChirpMapOptions) -> Self {
+        let marks = chirp.pitch_maxima(0.0, opts.duration);
+        let bounds = boundaries_by_cycles(&marks, opts.window_cycles);
+        let c = opts.c_pto;
+        let strobe_times = if opts.keep_series { marks } else { Vec::new() };
+        Analysis {
+            chirp,
+            keep_series: opts.keep_series,
+            windows: WindowAnalyzer::for_excitation(chirp, bounds, Box::new(move |_| c)),
+            extrema: ExtremaTracker::new(),
+            strobe: StroboscopicSampler::new(strobe_times),
         }
-        windows.observe(step)
-    })?;
-    let windows = windows
-        .finish()
+    }
+
+    /// The response, once the run is over.
+    fn finish(self, amplitude_deg: f64, direction: Direction) -> ChirpResponse {
+        let windows = self
+            .windows
+            .finish()
+            .into_iter()
+            .map(|w| ChirpWindow {
+                frequency_hz: w.frequency_hz,
+                period_s: w.forcing_period,
+                eps_dot_amplitude_max: w.eps_dot_amplitude_max,
+                eps_bar_mean: w.eps_bar_mean,
+                branches: count(w.branches),
+                branches_amplitude: count(w.branches_amplitude),
+                chaotic: w.branches.is_chaotic(),
+                classification: w.branches.classification(),
+                rotation: w.rotation,
+            })
+            .collect();
+        let chirp = self.chirp;
+        let at = |t: f64, value: f64| SeriesPoint {
+            frequency_hz: chirp.frequency(t),
+            value,
+        };
+        let series = amplitude_mean_series(self.extrema.extremes());
+        ChirpResponse {
+            amplitude_deg,
+            direction: direction.to_string(),
+            windows,
+            amplitude: series.iter().map(|p| at(p.t, p.amplitude)).collect(),
+            mean: series.iter().map(|p| at(p.t, p.mean)).collect(),
+            strobe: self
+                .strobe
+                .samples()
+                .iter()
+                .map(|s| at(s.t, s.eps_dot))
+                .collect(),
+        }
+    }
+}
+
+impl Observer for Analysis<'_> {
+    fn observe(&mut self, step: &Step<'_>) -> ControlFlow<()> {
+        if self.keep_series {
+            let _ = self.extrema.observe(step);
+            let _ = self.strobe.observe(step);
+        }
+        self.windows.observe(step)
+    }
+}
+
+/// The response of `model` to a pitch chirp of `amplitude_deg`.
+pub fn chirp_response<R: OneCoordinate + ?Sized>(
+    model: &R,
+    amplitude_deg: f64,
+    direction: Direction,
+    opts: &ChirpMapOptions,
+) -> Result<ChirpResponse, StudyError> {
+    let (chirp, cfg) = chirp_case(model.equation(), amplitude_deg, direction, opts)?;
+    let mut analysis = Analysis::new(&chirp, opts);
+    model.run_coordinate(&chirp, &cfg, &mut analysis)?;
+    Ok(analysis.finish(amplitude_deg, direction))
+}
+
+/// The responses to `cases` run in lockstep by the Taylor method (at most
+/// [`LANES`](crate::series::LANES); `simulate::batch`): each equals its
+/// [`chirp_response`] to the last bit.
+fn chirp_batch(
+    model: &(dyn EquationOfMotion + Sync),
+    cases: &[(f64, Direction)],
+    opts: &ChirpMapOptions,
+) -> Result<Vec<ChirpResponse>, StudyError> {
+    let runs = cases
+        .iter()
+        .map(|&(a, d)| chirp_case(Some(model), a, d, opts))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut analyses: Vec<Analysis<'_>> =
+        runs.iter().map(|(c, _)| Analysis::new(c, opts)).collect();
+    let batch: Vec<(&Chirp, RunConfig)> = runs.iter().map(|(c, cfg)| (c, *cfg)).collect();
+    for outcome in run_batch(model, &batch, &mut analyses)? {
+        outcome?;
+    }
+    Ok(analyses
         .into_iter()
-        .map(|w| ChirpWindow {
-            frequency_hz: w.frequency_hz,
-            period_s: w.forcing_period,
-            eps_dot_amplitude_max: w.eps_dot_amplitude_max,
-            eps_bar_mean: w.eps_bar_mean,
-            branches: count(w.branches),
-            branches_amplitude: count(w.branches_amplitude),
-            chaotic: w.branches.is_chaotic(),
-            classification: w.branches.classification(),
-            rotation: w.rotation,
-        })
-        .collect();
-    let at = |t: f64, value: f64| SeriesPoint {
-        frequency_hz: chirp.frequency(t),
-        value,
-    };
-    let series = amplitude_mean_series(extrema.extremes());
-    Ok(ChirpResponse {
-        amplitude_deg,
-        direction: direction.to_string(),
-        windows,
-        amplitude: series.iter().map(|p| at(p.t, p.amplitude)).collect(),
-        mean: series.iter().map(|p| at(p.t, p.mean)).collect(),
-        strobe: strobe
-            .samples()
-            .iter()
-            .map(|s| at(s.t, s.eps_dot))
-            .collect(),
-    })
+        .zip(cases)
+        .map(|(an, &(a, d))| an.finish(a, d))
+        .collect())
 }
 
 /// Responses for every amplitude and direction, in parallel, in input order
-/// (amplitude-major).
+/// (amplitude-major). Where the Taylor method runs them (a model with series), they run
+/// in batches of [`LANES`](crate::series::LANES) lanes (the last few, too few to fill a
+/// batch's worth of work, one at a time); the responses are the same to the last bit.
 pub fn chirp_map<R: OneCoordinate + ?Sized>(
     model: &R,
     amplitudes_deg: &[f64],
@@ -177,7 +255,42 @@ pub fn chirp_map<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Vec<ChirpResponse>, StudyError> {
     let cases = super::grid(amplitudes_deg, directions);
-    super::par_cases(&cases, progress, |&(a, d)| {
-        chirp_response(model, a, d, opts)
-    })
+    let batched = match (model.equation(), cases.first()) {
+        (Some(m), Some(&(a, d))) => matches!(
+            chirp_case(Some(m), a, d, opts)?.1.integrator,
+            Integrator::Taylor(_)
+        )
+        .then_some(m),
+        _ => None,
+    };
+    let Some(equation) = batched else {
+        return super::par_cases(&cases, progress, |&(a, d)| {
+            chirp_response(model, a, d, opts)
+        });
+    };
+    // A batch's round costs the same however many lanes it uses: fewer than
+    // BATCH_AT_LEAST cases run one at a time.
+    const BATCH_AT_LEAST: usize = 3;
+    let groups: Vec<&[(f64, Direction)]> = cases
+        .chunks(LANES)
+        .flat_map(|g| {
+            if g.len() >= BATCH_AT_LEAST {
+                vec![g]
+            } else {
+                g.chunks(1).collect()
+            }
+        })
+        .collect();
+    let done = super::par_cases(&groups, &(), |g| {
+        let r = if g.len() == 1 {
+            chirp_response(model, g[0].0, g[0].1, opts).map(|r| vec![r])
+        } else {
+            chirp_batch(equation, g, opts)
+        };
+        for _ in 0..g.len() {
+            progress.tick();
+        }
+        r
+    })?;
+    Ok(done.into_iter().flatten().collect())
 }

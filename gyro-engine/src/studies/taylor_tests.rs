@@ -184,3 +184,31 @@ fn chirp_response_agrees_with_dop853() {
     assert!(to_tight < 1e-7, "Taylor vs DOP853 1e-12: {to_tight:e}");
     assert!(to_same < 1e-5, "Taylor vs DOP853 1e-9: {to_same:e}");
 }
+
+/// chirp-map runs its Taylor cases in batches of four lanes (the last few one at a time):
+/// six chirps (4°–12°, up and down, with the raw series kept: one batch of four, then two
+/// alone) equal each chirp's response alone, to the last bit.
+#[test]
+fn chirp_map_in_batches_equals_one_chirp_at_a_time() {
+    let model = full();
+    let opts = ChirpMapOptions {
+        duration: 600.0,
+        c_pto: 2000.0,
+        window_cycles: 12,
+        keep_series: true,
+        ..ChirpMapOptions::default()
+    };
+    let amplitudes = [4.0, 8.0, 12.0];
+    let directions = [Direction::Up, Direction::Down];
+    let map = super::chirp_map(&model, &amplitudes, &directions, &opts, &()).unwrap();
+    assert_eq!(map.len(), 6);
+    let mut k = 0;
+    for &a in &amplitudes {
+        for &d in &directions {
+            let alone = chirp_response(&model, a, d, &opts).unwrap();
+            assert!(alone.windows.len() >= 4 && !alone.strobe.is_empty());
+            assert!(map[k] == alone, "{a}° {d}: the batched response differs");
+            k += 1;
+        }
+    }
+}
