@@ -3,7 +3,7 @@
 //! branch counts and rotation, against the instantaneous frequency; optionally the raw
 //! series ε̇_a, ε̄ and ε̇_m against frequency for plotting.
 
-use super::{Progress, StudyError, count};
+use super::{Progress, StudyError, TimeFn, count};
 use crate::analysis::{
     ExtremaTracker, StroboscopicSampler, WindowAnalyzer, amplitude_mean_series,
     boundaries_by_cycles,
@@ -12,7 +12,6 @@ use crate::excitation::{Chirp, Direction, Excitation, Sweep};
 use crate::integrate::{Observer, Step};
 use crate::model::EquationOfMotion;
 use crate::pto::PtoLaw;
-use crate::series::LANES;
 use crate::simulate::batch::run_batch;
 use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
@@ -128,9 +127,6 @@ fn chirp_case(
     Ok((chirp, cfg))
 }
 
-/// A function of time (c_PTO, the forcing period) boxed for a window analyser.
-type TimeFn<'a> = Box<dyn Fn(f64) -> f64 + 'a>;
-
 /// What a chirp's run is watched for: its windows, and the raw series when kept.
 struct Analysis<'e> {
     chirp: &'e Chirp,
@@ -245,8 +241,8 @@ fn chirp_batch(
 
 /// Responses for every amplitude and direction, in parallel, in input order
 /// (amplitude-major). Where the Taylor method runs them (a model with series), they run
-/// in batches of [`LANES`](crate::series::LANES) lanes (the last few, too few to fill a
-/// batch's worth of work, one at a time); the responses are the same to the last bit.
+/// in batches of [`LANES`](crate::series::LANES) lanes (`par_batched`); the responses
+/// are the same to the last bit.
 pub fn chirp_map<R: OneCoordinate + ?Sized>(
     model: &R,
     amplitudes_deg: &[f64],
@@ -263,34 +259,11 @@ pub fn chirp_map<R: OneCoordinate + ?Sized>(
         .then_some(m),
         _ => None,
     };
-    let Some(equation) = batched else {
-        return super::par_cases(&cases, progress, |&(a, d)| {
-            chirp_response(model, a, d, opts)
-        });
-    };
-    // A batch's round costs the same however many lanes it uses: fewer than
-    // BATCH_AT_LEAST cases run one at a time.
-    const BATCH_AT_LEAST: usize = 3;
-    let groups: Vec<&[(f64, Direction)]> = cases
-        .chunks(LANES)
-        .flat_map(|g| {
-            if g.len() >= BATCH_AT_LEAST {
-                vec![g]
-            } else {
-                g.chunks(1).collect()
-            }
-        })
-        .collect();
-    let done = super::par_cases(&groups, &(), |g| {
-        let r = if g.len() == 1 {
-            chirp_response(model, g[0].0, g[0].1, opts).map(|r| vec![r])
-        } else {
-            chirp_batch(equation, g, opts)
-        };
-        for _ in 0..g.len() {
-            progress.tick();
-        }
-        r
-    })?;
-    Ok(done.into_iter().flatten().collect())
+    super::par_batched(
+        &cases,
+        progress,
+        batched.is_some(),
+        |&(a, d)| chirp_response(model, a, d, opts),
+        |group| chirp_batch(batched.expect("batched"), group, opts),
+    )
 }

@@ -114,6 +114,51 @@ where
         .collect()
 }
 
+/// As [`par_cases`], with `batch` running groups of [`LANES`](crate::series::LANES)
+/// consecutive cases together when `batched` (the Taylor method's lockstep lanes,
+/// `simulate::batch`): a batch's round costs the same however many lanes it fills, so a
+/// remainder of fewer than three cases runs one at a time. Results in input order.
+pub(crate) fn par_batched<C, R>(
+    cases: &[C],
+    progress: &dyn Progress,
+    batched: bool,
+    one: impl Fn(&C) -> Result<R, StudyError> + Sync,
+    batch: impl Fn(&[C]) -> Result<Vec<R>, StudyError> + Sync,
+) -> Result<Vec<R>, StudyError>
+where
+    C: Sync,
+    R: Send,
+{
+    const BATCH_AT_LEAST: usize = 3;
+    if !batched {
+        return par_cases(cases, progress, one);
+    }
+    let groups: Vec<&[C]> = cases
+        .chunks(crate::series::LANES)
+        .flat_map(|g| {
+            if g.len() >= BATCH_AT_LEAST {
+                vec![g]
+            } else {
+                g.chunks(1).collect()
+            }
+        })
+        .collect();
+    let done = par_cases(&groups, &(), |g| {
+        let r = match g {
+            [c] => one(c).map(|r| vec![r]),
+            _ => batch(g),
+        };
+        for _ in 0..g.len() {
+            progress.tick();
+        }
+        r
+    })?;
+    Ok(done.into_iter().flatten().collect())
+}
+
+/// A function of time (c_PTO, the forcing period) boxed for a window analyser.
+pub(crate) type TimeFn<'a> = Box<dyn Fn(f64) -> f64 + 'a>;
+
 /// Every pair `(a, b)` of `outer × inner`, `outer`-major in input order (the cases of a
 /// grid).
 pub(crate) fn grid<A: Copy, B: Copy>(outer: &[A], inner: &[B]) -> Vec<(A, B)> {

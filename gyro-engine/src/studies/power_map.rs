@@ -4,10 +4,11 @@
 //! hull in regular waves of each height ([`hull_power_map`]).
 
 use super::regime::RegimeOptions;
-use super::sweep::ramp_sweep;
+use super::sweep::{Ramp, RampSweep, ramp_batch, ramp_sweep};
 use super::{Progress, StudyError, SweepOptimum};
 use crate::excitation::Harmonic;
-use crate::simulate::OneCoordinate;
+use crate::model::EquationOfMotion;
+use crate::simulate::{Integrator, OneCoordinate};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the power map.
@@ -51,18 +52,30 @@ pub struct PowerPoint {
     pub optimal_c_pto: f64,
 }
 
-/// The optimum of one slow ramp 0 → c_max over `excitation` (0 W at c_PTO 0 when no
-/// window is a candidate).
+/// The ramp's settings of a power map's case.
+fn ramp_options(opts: &PowerMapOptions) -> RegimeOptions {
+    RegimeOptions {
+        rtol: opts.rtol,
+        atol: opts.atol,
+        ..RegimeOptions::default()
+    }
+}
+
+/// A ramp's optimum, 0 W at c_PTO 0 when no window is a candidate.
+fn optimum_of(ramp: RampSweep) -> SweepOptimum {
+    ramp.optimum.unwrap_or(SweepOptimum {
+        c_pto: 0.0,
+        mean_power_w: 0.0,
+    })
+}
+
+/// The optimum of one slow ramp 0 → c_max over `excitation`.
 fn ramp_optimum<R: OneCoordinate + ?Sized>(
     model: &R,
     excitation: &Harmonic,
     opts: &PowerMapOptions,
 ) -> Result<SweepOptimum, StudyError> {
-    let ropts = RegimeOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..RegimeOptions::default()
-    };
+    let ropts = ramp_options(opts);
     let ramp = ramp_sweep(
         model,
         excitation,
@@ -71,10 +84,18 @@ fn ramp_optimum<R: OneCoordinate + ?Sized>(
         opts.ramp_periods,
         &ropts,
     )?;
-    Ok(ramp.optimum.unwrap_or(SweepOptimum {
-        c_pto: 0.0,
-        mean_power_w: 0.0,
-    }))
+    Ok(optimum_of(ramp))
+}
+
+/// A point of a prescribed-motion map.
+fn pitch_point(period_s: f64, amplitude_deg: f64, best: SweepOptimum) -> PowerPoint {
+    PowerPoint {
+        period_s,
+        amplitude_deg,
+        wave_height_m: None,
+        best_mean_power_w: best.mean_power_w,
+        optimal_c_pto: best.c_pto,
+    }
 }
 
 /// The ramp optimum of one harmonic pitch case.
@@ -85,17 +106,40 @@ pub fn power_point<R: OneCoordinate + ?Sized>(
     opts: &PowerMapOptions,
 ) -> Result<PowerPoint, StudyError> {
     let exc = Harmonic::from_degrees([0.0, amplitude_deg, 0.0], period)?;
-    let best = ramp_optimum(model, &exc, opts)?;
-    Ok(PowerPoint {
-        period_s: period,
+    Ok(pitch_point(
+        period,
         amplitude_deg,
-        wave_height_m: None,
-        best_mean_power_w: best.mean_power_w,
-        optimal_c_pto: best.c_pto,
-    })
+        ramp_optimum(model, &exc, opts)?,
+    ))
 }
 
-/// Every case of `periods × amplitudes`, in parallel, period-major in input order.
+/// The ramp optima of `cases` (period, amplitude) in lockstep by the Taylor method, each
+/// equal to its [`power_point`] to the last bit.
+fn power_batch(
+    model: &(dyn EquationOfMotion + Sync),
+    cases: &[(f64, f64)],
+    opts: &PowerMapOptions,
+) -> Result<Vec<PowerPoint>, StudyError> {
+    let ropts = ramp_options(opts);
+    let excitations = cases
+        .iter()
+        .map(|&(p, a)| Harmonic::from_degrees([0.0, a, 0.0], p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let ramps: Vec<Ramp<'_>> = excitations
+        .iter()
+        .map(|e| Ramp::new(Some(model), e, 0.0, opts.c_max, opts.ramp_periods, &ropts))
+        .collect();
+    let sweeps = ramp_batch(model, &ramps)?;
+    Ok(cases
+        .iter()
+        .zip(sweeps)
+        .map(|(&(p, a), s)| pitch_point(p, a, optimum_of(s)))
+        .collect())
+}
+
+/// Every case of `periods × amplitudes`, in parallel, period-major in input order; where
+/// the Taylor method runs them (a model with series), in batches of four lanes
+/// (the points are the same to the last bit).
 pub fn power_map<R: OneCoordinate + ?Sized>(
     model: &R,
     periods: &[f64],
@@ -104,7 +148,28 @@ pub fn power_map<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Vec<PowerPoint>, StudyError> {
     let cases = super::grid(periods, amplitudes_deg);
-    super::par_cases(&cases, progress, |&(p, a)| power_point(model, p, a, opts))
+    let batched = match (model.equation(), cases.first()) {
+        (Some(m), Some(&(p, a))) => {
+            let exc = Harmonic::from_degrees([0.0, a, 0.0], p)?;
+            let ramp = Ramp::new(
+                Some(m),
+                &exc,
+                0.0,
+                opts.c_max,
+                opts.ramp_periods,
+                &ramp_options(opts),
+            );
+            matches!(ramp.cfg.integrator, Integrator::Taylor(_)).then_some(m)
+        }
+        _ => None,
+    };
+    super::par_batched(
+        &cases,
+        progress,
+        batched.is_some(),
+        |&(p, a)| power_point(model, p, a, opts),
+        |group| power_batch(batched.expect("batched"), group, opts),
+    )
 }
 
 /// The ramp optimum of a hull in regular waves of height `height_m` at `period`: `hull`

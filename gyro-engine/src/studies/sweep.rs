@@ -3,16 +3,19 @@
 //! linearly in time, the mean power taken as the moving average over 24 forcing periods.
 
 use super::regime::{RegimeOptions, RegimeReport, regime};
-use super::{Progress, StudyError};
+use super::{Progress, StudyError, TimeFn};
 use crate::analysis::{
     MeanPowerPoint, MovingMeanPower, WindowAnalyzer, WindowSummary, boundaries_by_cycles,
 };
 use crate::equations::Jacobian;
 use crate::excitation::{Excitation, Harmonic};
-use crate::integrate::Step;
+use crate::integrate::{Observer, Step};
+use crate::model::EquationOfMotion;
 use crate::pto::PtoLaw;
+use crate::simulate::batch::run_batch;
 use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
+use std::ops::ControlFlow;
 
 /// The best of a sweep.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -90,45 +93,116 @@ pub fn ramp_sweep<R: OneCoordinate + ?Sized>(
     ramp_periods: usize,
     opts: &RegimeOptions,
 ) -> Result<RampSweep, StudyError> {
-    let duration = ramp_periods as f64 * excitation.period();
-    let law = PtoLaw::Ramp { c0, c1, duration };
-    let integrator = study_integrator(
-        model.equation(),
-        excitation,
-        &law.into(),
-        opts.rtol,
-        opts.atol,
-    );
-    let cfg = RunConfig::new(duration, law)
-        .with_initial_state(opts.y0)
-        .with_integrator(integrator);
-    let marks = excitation.pitch_maxima(0.0, duration);
-    let mut meter = MovingMeanPower::new(marks.clone(), MovingMeanPower::PAPER_CYCLES);
-    let bounds = boundaries_by_cycles(&marks, MovingMeanPower::PAPER_CYCLES);
-    let mut windows = WindowAnalyzer::for_excitation(excitation, bounds, |t| law.c_pto(t));
-    model.run_coordinate(excitation, &cfg, &mut |step: &Step<'_>| {
-        meter.observe(step, |t| law.c_pto(t));
-        windows.observe(step)
-    })?;
-    let points: Vec<RampPoint> = meter
-        .take()
-        .into_iter()
-        .map(|p: MeanPowerPoint| RampPoint {
-            t_s: p.t_centre(),
-            c_pto: p.c_pto,
-            mean_power_w: p.mean_w,
-        })
-        .collect();
-    let warm = MovingMeanPower::PAPER_CYCLES as f64 * excitation.period();
-    let optimum = best(
-        points
-            .iter()
-            .filter(|p| p.t_s > warm)
-            .map(|p| (p.c_pto, p.mean_power_w)),
-    );
-    Ok(RampSweep {
-        points,
-        windows: windows.finish(),
-        optimum,
-    })
+    let ramp = Ramp::new(model.equation(), excitation, c0, c1, ramp_periods, opts);
+    let mut analysis = RampAnalysis::new(&ramp);
+    model.run_coordinate(excitation, &ramp.cfg, &mut analysis)?;
+    Ok(analysis.finish())
+}
+
+/// One ramp run: its excitation, law and configuration.
+pub(crate) struct Ramp<'e> {
+    excitation: &'e Harmonic,
+    law: PtoLaw,
+    pub(crate) cfg: RunConfig,
+}
+
+impl<'e> Ramp<'e> {
+    /// The ramp `c0 → c1` over `ramp_periods` periods of `excitation`, by the Taylor method
+    /// where `equation` (the model's one-coordinate equation, if it is one) has series.
+    pub(crate) fn new(
+        equation: Option<&(dyn EquationOfMotion + Sync)>,
+        excitation: &'e Harmonic,
+        c0: f64,
+        c1: f64,
+        ramp_periods: usize,
+        opts: &RegimeOptions,
+    ) -> Self {
+        let duration = ramp_periods as f64 * excitation.period();
+        let law = PtoLaw::Ramp { c0, c1, duration };
+        let integrator = study_integrator(equation, excitation, &law.into(), opts.rtol, opts.atol);
+        let cfg = RunConfig::new(duration, law)
+            .with_initial_state(opts.y0)
+            .with_integrator(integrator);
+        Ramp {
+            excitation,
+            law,
+            cfg,
+        }
+    }
+}
+
+/// What a ramp's run is watched for: the moving mean power and the windows.
+pub(crate) struct RampAnalysis<'e> {
+    period: f64,
+    law: PtoLaw,
+    meter: MovingMeanPower,
+    windows: WindowAnalyzer<TimeFn<'static>, TimeFn<'e>>,
+}
+
+impl<'e> RampAnalysis<'e> {
+    pub(crate) fn new(ramp: &Ramp<'e>) -> Self {
+        let (excitation, law) = (ramp.excitation, ramp.law);
+        let marks = excitation.pitch_maxima(0.0, ramp.cfg.t_end);
+        let meter = MovingMeanPower::new(marks.clone(), MovingMeanPower::PAPER_CYCLES);
+        let bounds = boundaries_by_cycles(&marks, MovingMeanPower::PAPER_CYCLES);
+        let windows = WindowAnalyzer::for_excitation(
+            excitation,
+            bounds,
+            Box::new(move |t| law.c_pto(t)) as TimeFn<'static>,
+        );
+        RampAnalysis {
+            period: excitation.period(),
+            law,
+            meter,
+            windows,
+        }
+    }
+
+    /// The sweep, once the run is over.
+    pub(crate) fn finish(mut self) -> RampSweep {
+        let points: Vec<RampPoint> = self
+            .meter
+            .take()
+            .into_iter()
+            .map(|p: MeanPowerPoint| RampPoint {
+                t_s: p.t_centre(),
+                c_pto: p.c_pto,
+                mean_power_w: p.mean_w,
+            })
+            .collect();
+        let warm = MovingMeanPower::PAPER_CYCLES as f64 * self.period;
+        let optimum = best(
+            points
+                .iter()
+                .filter(|p| p.t_s > warm)
+                .map(|p| (p.c_pto, p.mean_power_w)),
+        );
+        RampSweep {
+            points,
+            windows: self.windows.finish(),
+            optimum,
+        }
+    }
+}
+
+impl Observer for RampAnalysis<'_> {
+    fn observe(&mut self, step: &Step<'_>) -> ControlFlow<()> {
+        let law = self.law;
+        self.meter.observe(step, |t| law.c_pto(t));
+        self.windows.observe(step)
+    }
+}
+
+/// The ramps of `ramps` run in lockstep by the Taylor method (`simulate::batch`), each
+/// equal to its [`ramp_sweep`] to the last bit.
+pub(crate) fn ramp_batch(
+    model: &(dyn EquationOfMotion + Sync),
+    ramps: &[Ramp<'_>],
+) -> Result<Vec<RampSweep>, StudyError> {
+    let mut analyses: Vec<RampAnalysis<'_>> = ramps.iter().map(RampAnalysis::new).collect();
+    let cases: Vec<(&Harmonic, RunConfig)> = ramps.iter().map(|r| (r.excitation, r.cfg)).collect();
+    for outcome in run_batch(model, &cases, &mut analyses)? {
+        outcome?;
+    }
+    Ok(analyses.into_iter().map(RampAnalysis::finish).collect())
 }

@@ -212,3 +212,43 @@ fn chirp_map_in_batches_equals_one_chirp_at_a_time() {
         }
     }
 }
+
+/// power-map runs its Taylor ramps in batches too: a 2 × 3 map (one batch of four, two
+/// alone) equals each case's `power_point`, and each batched ramp's whole sweep (points,
+/// windows, optimum) equals its `ramp_sweep` alone, to the last bit.
+#[test]
+fn power_map_in_batches_equals_one_case_at_a_time() {
+    use super::{PowerMapOptions, power_map, power_point};
+    let model = full();
+    let opts = PowerMapOptions {
+        ramp_periods: 80,
+        ..PowerMapOptions::default()
+    };
+    let (periods, amplitudes) = ([4.0, 5.0], [6.0, 8.0, 10.0]);
+    let map = power_map(&model, &periods, &amplitudes, &opts, &()).unwrap();
+    let mut k = 0;
+    for &p in &periods {
+        for &a in &amplitudes {
+            let alone = power_point(&model, p, a, &opts).unwrap();
+            assert!(alone.best_mean_power_w > 0.0);
+            assert!(map[k] == alone, "T = {p} s, {a}°: {:?} vs {alone:?}", map[k]);
+            k += 1;
+        }
+    }
+    let ropts = RegimeOptions::default();
+    let waves: Vec<Harmonic> = amplitudes
+        .iter()
+        .chain(&[12.0])
+        .map(|&a| Harmonic::from_degrees([0.0, a, 0.0], 5.0).unwrap())
+        .collect();
+    let ramps: Vec<super::sweep::Ramp<'_>> = waves
+        .iter()
+        .map(|w| super::sweep::Ramp::new(Some(&model), w, 0.0, 2e4, 80, &ropts))
+        .collect();
+    let batched = super::sweep::ramp_batch(&model, &ramps).unwrap();
+    for (w, b) in waves.iter().zip(&batched) {
+        let alone = ramp_sweep(&model, w, 0.0, 2e4, 80, &ropts).unwrap();
+        assert!(alone.points.len() > 10);
+        assert!(*b == alone, "the batched ramp differs");
+    }
+}
