@@ -36,8 +36,8 @@ pub use heading::{
     HeadingOptions, HeadingPoint, hull_heading_sweep, prescribed_heading_sweep, slope_split,
 };
 pub use optimize::{
-    Bound, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Robustness,
-    SeaState, Variable, optimize,
+    Bound, Evaluate, Evaluation, Objective, OptimizeCase, OptimizeOptions, OptimizeReport, Point,
+    Robustness, SeaState, Variable, optimize,
 };
 pub use power_map::{
     PowerMapOptions, PowerPoint, hull_power_map, hull_power_point, power_map, power_point,

@@ -254,6 +254,10 @@ pub struct Evaluation {
     /// mean − κ·std of them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seeds: Option<Vec<f64>>,
+    /// With a sea of weighted cases on a hull: each case's mean power, W, in the sea's
+    /// order (`mean_power_w` is then Σ p_i P_i / Σ p_i).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cases: Option<Vec<f64>>,
     /// Whether the search asked for a point outside the bounds (then penalised).
     pub clamped: bool,
     /// Why the run failed, if it did.
@@ -623,21 +627,114 @@ fn with_hold(control: Control, variable: Variable, value: f64) -> Control {
     }
 }
 
+/// One evaluation's outcome, before the search's bookkeeping: the objective's power and
+/// what the objective measured on the way.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Point {
+    /// The objective's power, W.
+    pub power: f64,
+    /// With `margin`: the nearest bifurcation within 2δ (its signed distance in c_PTO and
+    /// its kind), `None` when none lies there.
+    pub margin: Option<(f64, &'static str)>,
+    /// With `basin-weighted`: each attractor's `[fraction, power]`.
+    pub attractors: Option<Vec<[f64; 2]>>,
+    /// With `seeds`: each record's power, W.
+    pub seeds: Option<Vec<f64>>,
+    /// With a sea of weighted cases: each case's power, W, in the sea's order.
+    pub cases: Option<Vec<f64>>,
+}
+
+/// What the search maximises, whatever the model: the one-coordinate
+/// [`OptimizeCase`] on prescribed motion, or a hull with BEM data
+/// ([`hull::HullCase`]). The generated models' traits have generic methods and are not
+/// object safe; the search sees the case through this.
+pub trait Evaluate: Sync {
+    /// The objective's power at `x` (in the order of `bounds`) and its details.
+    ///
+    /// # Errors
+    /// The model's or a run's.
+    fn evaluate(&self, bounds: &[Bound], x: &[f64]) -> Result<Point, StudyError>;
+
+    /// The objective's power at `x` alone (the start, the robustness).
+    ///
+    /// # Errors
+    /// As [`evaluate`](Self::evaluate).
+    fn power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        Ok(self.evaluate(bounds, x)?.power)
+    }
+
+    /// δ of a `margin` objective (the cost then penalises a nearer bifurcation).
+    fn margin_delta(&self) -> Option<f64> {
+        None
+    }
+}
+
+impl Evaluate for OptimizeCase {
+    fn evaluate(&self, bounds: &[Bound], x: &[f64]) -> Result<Point, StudyError> {
+        match self.objective {
+            Objective::MeanPower => Ok(Point {
+                power: self.mean_power(bounds, x)?,
+                ..Point::default()
+            }),
+            // The window's power and the margin's continuation are independent: in
+            // parallel.
+            Objective::Margin { delta } => {
+                let (p, m) = rayon::join(
+                    || self.mean_power(bounds, x),
+                    || self.margin(bounds, x, delta),
+                );
+                Ok(Point {
+                    power: p?,
+                    margin: m?,
+                    ..Point::default()
+                })
+            }
+            Objective::BasinWeighted { .. } => {
+                let (power, each) = self.basin_weighted(bounds, x)?;
+                Ok(Point {
+                    power,
+                    attractors: Some(each),
+                    ..Point::default()
+                })
+            }
+            Objective::Seeds { .. } => {
+                let (power, each) = self.seeds_power(bounds, x)?;
+                Ok(Point {
+                    power,
+                    seeds: Some(each),
+                    ..Point::default()
+                })
+            }
+        }
+    }
+
+    fn power(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
+        self.objective_power(bounds, x)
+    }
+
+    fn margin_delta(&self) -> Option<f64> {
+        match self.objective {
+            Objective::Margin { delta } => Some(delta),
+            _ => None,
+        }
+    }
+}
+
 /// The objective as argmin sees it: the negated mean power, relative to the starting
 /// point's, of the point of the unit cube nearest to the vertex, plus the penalty.
-struct Problem<'a> {
-    case: &'a OptimizeCase,
+struct Problem<'a, C: ?Sized> {
+    case: &'a C,
     bounds: &'a [Bound],
     scale: f64,
     log: &'a std::sync::Mutex<Vec<Evaluation>>,
 }
 
-impl Problem<'_> {
+impl<C: Evaluate + ?Sized> Problem<'_, C> {
     /// What the search minimises for a power (`None`: the run failed), the squared
     /// distance outside the unit box and the nearest bifurcation's signed distance.
     fn cost_of(&self, power: Option<f64>, outside: f64, margin: Option<f64>) -> f64 {
-        let shortfall = match (self.case.objective, margin) {
-            (Objective::Margin { delta }, Some(d)) => (1.0 - d.abs() / delta).max(0.0),
+        let shortfall = match (self.case.margin_delta(), margin) {
+            (Some(delta), Some(d)) => (1.0 - d.abs() / delta).max(0.0),
             _ => 0.0,
         };
         power.map_or(FAILED_COST, |p| -p / self.scale)
@@ -654,46 +751,30 @@ impl Problem<'_> {
             .zip(&clamped)
             .map(|(b, &v)| b.value_at(v))
             .collect();
-        // The window's power and the margin's continuation are independent: in parallel.
-        let (mut basins, mut records) = (None, None);
-        let result = match self.case.objective {
-            Objective::MeanPower => self.case.mean_power(self.bounds, &x).map(|p| (p, None)),
-            Objective::Margin { delta } => {
-                let (p, m) = rayon::join(
-                    || self.case.mean_power(self.bounds, &x),
-                    || self.case.margin(self.bounds, &x, delta),
-                );
-                p.and_then(|p| Ok((p, Some(m?))))
-            }
-            Objective::BasinWeighted { .. } => {
-                self.case.basin_weighted(self.bounds, &x).map(|(p, each)| {
-                    basins = Some(each);
-                    (p, None)
-                })
-            }
-            Objective::Seeds { .. } => self.case.seeds_power(self.bounds, &x).map(|(p, each)| {
-                records = Some(each);
-                (p, None)
-            }),
-        };
+        let result = self.case.evaluate(self.bounds, &x);
         let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
         let index = log.len();
-        let (power, margin, error) = match result {
+        let (power, point, error) = match result {
             // A power that is not a number would make every comparison of the simplex
             // false (argmin then stops with "unreachable point"): a failed run instead.
-            Ok((p, _)) if !p.is_finite() => (None, None, Some(format!("mean power {p}"))),
-            Ok((p, m)) => (Some(p), m, None),
-            Err(e) => (None, None, Some(e.to_string())),
+            Ok(p) if !p.power.is_finite() => (
+                None,
+                Point::default(),
+                Some(format!("mean power {}", p.power)),
+            ),
+            Ok(p) => (Some(p.power), p, None),
+            Err(e) => (None, Point::default(), Some(e.to_string())),
         };
-        let nearest = margin.flatten();
+        let nearest = point.margin;
         log.push(Evaluation {
             index,
             x,
             mean_power_w: power,
             margin: nearest.map(|m| m.0),
             bifurcation: nearest.map(|m| m.1),
-            attractors: basins,
-            seeds: records,
+            attractors: point.attractors,
+            seeds: point.seeds,
+            cases: point.cases,
             clamped: outside > 0.0,
             error,
             cost: f64::NAN,
@@ -706,7 +787,7 @@ impl Problem<'_> {
     }
 }
 
-impl CostFunction for Problem<'_> {
+impl<C: Evaluate + ?Sized> CostFunction for Problem<'_, C> {
     type Param = Vec<f64>;
     type Output = f64;
 
@@ -720,8 +801,8 @@ impl CostFunction for Problem<'_> {
 ///
 /// # Errors
 /// A run at the starting point fails, or argmin reports an error.
-pub fn optimize(
-    case: &OptimizeCase,
+pub fn optimize<C: Evaluate + ?Sized>(
+    case: &C,
     bounds: &[Bound],
     start: Option<&[f64]>,
     options: &OptimizeOptions,
@@ -730,10 +811,10 @@ pub fn optimize(
     let log = std::sync::Mutex::new(Vec::new());
     // The start and its power (the scan's own evaluation of its best point).
     let (start, p0) = match (start, options.scan) {
-        (Some(s), _) => (s.to_vec(), case.objective_power(bounds, s)?),
+        (Some(s), _) => (s.to_vec(), case.power(bounds, s)?),
         (None, 0) => {
             let middle: Vec<f64> = bounds.iter().map(|b| 0.5 * (b.lo + b.hi)).collect();
-            let p0 = case.objective_power(bounds, &middle)?;
+            let p0 = case.power(bounds, &middle)?;
             (middle, p0)
         }
         (None, k) => scan_start(case, bounds, k, &log)?,
@@ -823,8 +904,8 @@ pub fn optimize(
 /// order and logged; the
 /// one of largest power, and that power. Their costs are made again once the scale (that
 /// power) is known.
-fn scan_start(
-    case: &OptimizeCase,
+fn scan_start<C: Evaluate + ?Sized>(
+    case: &C,
     bounds: &[Bound],
     points: usize,
     log: &std::sync::Mutex<Vec<Evaluation>>,
@@ -869,8 +950,8 @@ fn scan_start(
 
 /// The power at `optimum` with each variable in turn × (1 ± step) (the variables in
 /// parallel, collected in order).
-fn robustness(
-    case: &OptimizeCase,
+fn robustness<C: Evaluate + ?Sized>(
+    case: &C,
     bounds: &[Bound],
     optimum: &[f64],
     best: f64,
@@ -884,7 +965,7 @@ fn robustness(
             let at = |factor: f64| {
                 let mut x = optimum.to_vec();
                 x[i] *= factor;
-                (x[i], case.objective_power(bounds, &x).ok())
+                (x[i], case.power(bounds, &x).ok())
             };
             let (lo, plo) = at(1.0 - step);
             let (hi, phi) = at(1.0 + step);
@@ -898,6 +979,8 @@ fn robustness(
         })
         .collect()
 }
+
+pub mod hull;
 
 #[cfg(test)]
 mod tests;

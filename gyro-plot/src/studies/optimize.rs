@@ -153,6 +153,7 @@ mod tests {
             bifurcation: None,
             attractors: None,
             seeds: None,
+            cases: None,
             clamped,
             error: p.is_none().then(|| "failed".to_owned()),
             cost: 0.0,

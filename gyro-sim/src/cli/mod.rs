@@ -37,6 +37,7 @@ pub mod figures;
 pub mod heading_sweep;
 pub mod hydro;
 pub mod optimize;
+pub mod optimize_hull;
 pub mod outputs;
 pub mod power_map;
 pub mod progress;

@@ -1,7 +1,8 @@
 //! `gyro-sim optimize`: the largest mean power of one harmonic case over chosen design
 //! variables within bounds (docs/cli.md §12, docs/pto.md §3). The search is the engine's
 //! ([`gyro_engine::studies::optimize`]); here the flags are checked into its case and
-//! bounds, and the optimum, the robustness and every evaluation are reported.
+//! bounds, and the optimum, the robustness and every evaluation are reported. A hull
+//! with BEM data is [`optimize_hull`](super::optimize_hull)'s.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -22,7 +23,7 @@ use super::budget;
 use super::pto_law::PtoLawArgs;
 use super::sea::SeaCase;
 use super::study::{
-    PlotFile, ReportArgs, ToleranceArgs, check_output_path, check_plot, emit, emit_json, power, sig,
+    PlotFile, ReportArgs, ToleranceArgs, check_output_path, check_plot, emit, power, sig,
 };
 use gyro_plot::studies::{self, Labels};
 
@@ -89,13 +90,46 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "DEG", value_parser = num, allow_hyphen_values = true)]
     pub hs_deg: Option<Num>,
 
-    /// The spectrum's peak period T_p, s (`--objective seeds`, where it is required).
+    /// The spectrum's peak period T_p, s (`--objective seeds`, where it is required; for a
+    /// hull with BEM data, JONSWAP's) [hull default: 8].
     #[arg(long, value_name = "T", value_parser = num, allow_hyphen_values = true)]
     pub tp: Option<Num>,
 
-    /// The spectrum's peak enhancement γ ≥ 1 (`--objective seeds`) [default: 3.3].
+    /// The spectrum's peak enhancement γ ≥ 1 (`--objective seeds`, or a hull's JONSWAP:
+    /// 1–20) [default: 3.3].
     #[arg(long, value_name = "G", value_parser = num, allow_hyphen_values = true)]
     pub gamma: Option<Num>,
+
+    /// For a hull with BEM data: the sea, `regular` (--wave-height, --period, --heading)
+    /// or `jonswap` (--hs, --tp, --gamma, --heading, --spreading, --seed, --components)
+    /// [default: regular].
+    #[arg(long = "waves", value_name = "KIND", value_parser = ["regular", "jonswap"])]
+    pub hull_waves: Option<String>,
+
+    /// A hull's regular waves: the height H, crest to trough, m [default: 1].
+    #[arg(long, value_name = "H", value_parser = num, allow_hyphen_values = true)]
+    pub wave_height: Option<Num>,
+
+    /// A hull's waves: the heading β, degrees (the direction they travel in, from the
+    /// hull's x axis towards y) [default: 0].
+    #[arg(long, value_name = "DEG", value_parser = num, allow_hyphen_values = true)]
+    pub heading: Option<Num>,
+
+    /// A hull's JONSWAP: the significant height H_s, m [default: 2].
+    #[arg(long, value_name = "H", value_parser = num, allow_hyphen_values = true)]
+    pub hs: Option<Num>,
+
+    /// A hull's JONSWAP: the cos-2s spreading exponent s > 0 [default: long-crested].
+    #[arg(long, value_name = "S", value_parser = num, allow_hyphen_values = true)]
+    pub spreading: Option<Num>,
+
+    /// A hull's JONSWAP: the seed of phases, bin jitter and directions [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+
+    /// A hull's JONSWAP: the number of components, 1–10,000 [default: 200].
+    #[arg(long, value_name = "K")]
+    pub components: Option<usize>,
 
     /// Irregular records per evaluation, from 2 to 1000 (`--objective seeds`) [default: 8].
     #[arg(long, value_name = "N")]
@@ -158,7 +192,7 @@ pub struct OptimizeArgs {
 }
 
 /// Checks one `--vary`.
-fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
+pub(super) fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
     let bad = |why: &str| {
         CliError::flag(
             "--vary",
@@ -467,8 +501,8 @@ fn law_with_varied(law: &PtoLawArgs, bounds: &[Bound]) -> PtoLawArgs {
     law
 }
 
-/// Checks the flags, reads the spec and loads the model.
-pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
+/// Every `--vary`, checked: the bounds and each one's START.
+pub(super) fn vary_bounds(args: &OptimizeArgs) -> Result<(Vec<Bound>, Vec<Option<f64>>), CliError> {
     let mut bounds = Vec::new();
     let mut starts = Vec::new();
     for text in &args.vary {
@@ -483,13 +517,12 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         bounds.push(b);
         starts.push(s);
     }
-    let c_pto = args
-        .c_pto
-        .as_ref()
-        .map(|n| damping("--c-pto", n))
-        .transpose()?;
-    let control = law_with_varied(&args.pto_law, &bounds).validate()?;
-    let (rtol, atol) = args.tolerances.values()?;
+    Ok((bounds, starts))
+}
+
+/// The search's flags, checked: the window, the iterations, the tolerance and the output
+/// paths; returns the tolerance.
+pub(super) fn search_flags(args: &OptimizeArgs) -> Result<f64, CliError> {
     if args.window_periods == 0 {
         return Err(CliError::flag("--window-periods", "at least 1", "0"));
     }
@@ -511,6 +544,79 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         args.plot.as_deref(),
         &[("--evaluations", args.evaluations.as_deref())],
     )?;
+    Ok(tolerance)
+}
+
+/// The search's start: `--scan` checked (at most 1000, not with a START), the START of
+/// each `--vary` (the middle of the others' bounds), `None` when no START is given.
+pub(super) fn search_start(
+    args: &OptimizeArgs,
+    bounds: &[Bound],
+    starts: &[Option<f64>],
+) -> Result<Option<Vec<f64>>, CliError> {
+    if args.scan > 1000 {
+        return Err(CliError::flag(
+            "--scan",
+            "from 0 to 1000 points",
+            &args.scan.to_string(),
+        ));
+    }
+    if args.scan > 0
+        && let Some(text) = args.vary.iter().zip(starts).find_map(|(t, s)| s.map(|_| t))
+    {
+        return Err(CliError::flag(
+            "--scan",
+            "no START in --vary (the scan chooses the start)",
+            &format!("--vary {text}"),
+        ));
+    }
+    Ok(if starts.iter().any(Option::is_some) {
+        Some(
+            bounds
+                .iter()
+                .zip(starts)
+                .map(|(b, s)| s.unwrap_or(0.5 * (b.lo + b.hi)))
+                .collect(),
+        )
+    } else {
+        None
+    })
+}
+
+/// The hull-only wave flags (`--waves` … `--components`) given on a spec without BEM
+/// data: exit 2 naming the first.
+fn refuse_hull_flags(args: &OptimizeArgs, origin: &str) -> Result<(), CliError> {
+    let given = [
+        ("--waves", args.hull_waves.is_some()),
+        ("--wave-height", args.wave_height.is_some()),
+        ("--heading", args.heading.is_some()),
+        ("--hs", args.hs.is_some()),
+        ("--spreading", args.spreading.is_some()),
+        ("--seed", args.seed.is_some()),
+        ("--components", args.components.is_some()),
+    ]
+    .into_iter()
+    .find(|f| f.1);
+    match given {
+        Some((flag, _)) => Err(CliError::Usage(format!(
+            "{flag}: expected a hull with BEM data ([platform.hull.hydro]), found {origin}, \
+             whose platform motion is prescribed (--roll-deg, --pitch-deg, --yaw-deg, --period)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Checks the flags, reads the spec and loads the model.
+pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
+    let (bounds, starts) = vary_bounds(args)?;
+    let c_pto = args
+        .c_pto
+        .as_ref()
+        .map(|n| damping("--c-pto", n))
+        .transpose()?;
+    let control = law_with_varied(&args.pto_law, &bounds).validate()?;
+    let (rtol, atol) = args.tolerances.values()?;
+    let tolerance = search_flags(args)?;
     let objective = objective(args, &bounds)?;
     let sea = sea(args)?;
     let (excitation, amplitude_deg) = match sea.first() {
@@ -538,6 +644,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
         )?;
     }
     let read = args.spec.read()?;
+    refuse_hull_flags(args, &read.origin)?;
     let loaded = read.clone().one_coordinate(args.spec.model)?;
     let control = control.or(Control::from_spec(loaded.gimbal.control.as_ref()));
     let pto = Pto::new(
@@ -601,37 +708,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
             case.origin
         )));
     }
-    if args.scan > 1000 {
-        return Err(CliError::flag(
-            "--scan",
-            "from 0 to 1000 points",
-            &args.scan.to_string(),
-        ));
-    }
-    if args.scan > 0
-        && let Some(text) = args
-            .vary
-            .iter()
-            .zip(&starts)
-            .find_map(|(t, s)| s.map(|_| t))
-    {
-        return Err(CliError::flag(
-            "--scan",
-            "no START in --vary (the scan chooses the start)",
-            &format!("--vary {text}"),
-        ));
-    }
-    let start = if starts.iter().any(Option::is_some) {
-        Some(
-            bounds
-                .iter()
-                .zip(&starts)
-                .map(|(b, s)| s.unwrap_or(0.5 * (b.lo + b.hi)))
-                .collect(),
-        )
-    } else {
-        None
-    };
+    let start = search_start(args, &bounds, &starts)?;
     Ok(Prepared {
         provenance: loaded.provenance(),
         case,
@@ -776,6 +853,9 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport) -> OptimizeJson<'a> {
 
 /// What `gyro-sim optimize --json` prints for `args` (no `--evaluations` written).
 pub fn json(args: &OptimizeArgs) -> Result<String, CliError> {
+    if let Some(read) = super::optimize_hull::hull_spec(args)? {
+        return super::optimize_hull::json(args, read);
+    }
     let p = prepare(args)?;
     let r = p.run()?;
     if let Some(why) = &r.failed {
@@ -788,7 +868,31 @@ pub fn json(args: &OptimizeArgs) -> Result<String, CliError> {
 
 /// Runs the command.
 pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
+    if let Some(read) = super::optimize_hull::hull_spec(args)? {
+        return super::optimize_hull::main(args, read);
+    }
     let p = prepare(args)?;
+    report(
+        args,
+        || p.run(),
+        |r| {
+            Ok((
+                super::study::to_json("optimize", &report_json(&p, r))?,
+                human(&p, r),
+                plot_labels(&p, r),
+            ))
+        },
+    )
+}
+
+/// Runs a prepared search (`run`) and writes its outputs: the convergence plot,
+/// `--evaluations`, then `--json` or the human text of `outputs` (the JSON text, the
+/// human text, the plot's labels).
+pub(super) fn report(
+    args: &OptimizeArgs,
+    run: impl FnOnce() -> Result<OptimizeReport, CliError>,
+    outputs: impl Fn(&OptimizeReport) -> Result<(String, String, Labels), CliError>,
+) -> Result<(), CliError> {
     // Claimed before the search, so that an unwritable directory is reported now.
     let evaluations = match &args.evaluations {
         Some(path) => Some(TempFile::new(path, "").map_err(|e| {
@@ -800,11 +904,12 @@ pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
         None => None,
     };
     let plot = PlotFile::claim(args.plot.as_deref())?;
-    let r = p.run()?;
+    let r = run()?;
+    let (json, text, labels) = outputs(&r)?;
     if let Some(plot) = plot {
         let data = studies::optimize::compute(&r);
         plot.write(args.report.notes(), |path| {
-            studies::optimize::render(path, &data, &plot_labels(&p, &r))
+            studies::optimize::render(path, &data, &labels)
         })?;
     }
     let written = args.evaluations.as_deref().map(|p| p.display().to_string());
@@ -827,14 +932,14 @@ pub fn main(args: &OptimizeArgs) -> Result<(), CliError> {
         )));
     }
     if args.report.json {
-        emit_json("optimize", &report_json(&p, &r))
+        emit(&json)
     } else {
-        emit(&human(&p, &r))
+        emit(&text)
     }
 }
 
 /// Every evaluation, one JSON object per line, renamed into place when complete.
-fn write_evaluations(temp: TempFile, r: &OptimizeReport) -> Result<(), CliError> {
+pub(super) fn write_evaluations(temp: TempFile, r: &OptimizeReport) -> Result<(), CliError> {
     let path: PathBuf = temp.final_path().to_path_buf();
     let failed = |e: std::io::Error| {
         CliError::Run(format!(

@@ -17,7 +17,7 @@ use gyro_engine::hull::run::{HULL_STATES, HullRunConfig, run_hull};
 
 /// The smaller state a hull run can take (2N + R ≤ 16: iswec-like's 8 + 8); runs that
 /// need more take [`HULL_STATES`]. Each size is one monomorphisation.
-const SMALL_STATES: usize = 16;
+pub(super) const SMALL_STATES: usize = 16;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
