@@ -121,3 +121,23 @@ def test_optimize_over_irregular_seeds(cli_json):
     assert ours["spectrum"]["seeds"] == 2
     with pytest.raises(ValueError, match="^seeds: expected from 2 to 1000"):
         gyro.optimize(**{**kw, "seeds": 1})
+
+
+def test_optimize_on_a_hull(cli_json, tmp_path):
+    path = spec_file("iswec-like.toml")
+    kw = dict(waves="regular", wave_height=0.1, period=5, vary={"c_pto": (2000, 60000)}, transient_periods=10,
+              window_periods=4, max_iters=3)
+    ours = gyro.optimize(path, **kw)
+    theirs = cli_json("optimize", "--spec", str(path), "--waves", "regular", "--wave-height", "0.1", "--period", "5",
+                      "--vary", "c_pto:2000:60000", "--transient-periods", "10", "--window-periods", "4",
+                      "--max-iters", "3")
+    assert without_run_details(ours) == without_run_details(theirs)
+    assert ours["platform"] == "hull" and ours["units"] == ["gimbal_a", "gimbal_b"]
+    sea = tmp_path / "scatter.csv"
+    sea.write_text("hs,tp,probability\n1,6,0.5\n2,8,0.5\n")
+    scatter = gyro.optimize(path, sea=sea, components=10, vary={"c_pto": (2000, 20000)}, transient_periods=2,
+                            window_periods=2, max_iters=1)
+    assert [c["tp"] for c in scatter["sea"]] == [6, 8]
+    assert len(scatter["cases_mean_power_w"]) == 2
+    with pytest.raises(ValueError, match="^vary: expected c_pto only"):
+        gyro.optimize(path, **{**kw, "vary": {"k_pto": (0, 1000)}})

@@ -156,6 +156,8 @@ _FLAGS: Dict[str, Dict[str, int]] = {
         "seeds": _COUNT,
         "first_seed": _COUNT,
         "kappa": _NUM,
+        **_SEA,
+        "heading": _NUM,
         "c_pto": _NUM,
         **_PTO_LAW,
         "transient_periods": _COUNT,
@@ -666,6 +668,13 @@ def optimize(
     seeds: Optional[int] = None,
     first_seed: Optional[int] = None,
     kappa: Optional[float] = None,
+    waves: Optional[str] = None,
+    wave_height: Optional[float] = None,
+    heading: Optional[float] = None,
+    hs: Optional[float] = None,
+    spreading: Optional[float] = None,
+    seed: Optional[int] = None,
+    components: Optional[int] = None,
     roll_deg: Optional[float] = None,
     pitch_deg: Optional[float] = None,
     yaw_deg: Optional[float] = None,
@@ -704,6 +713,13 @@ def optimize(
     ``sea``: a scatter diagram (``.csv``, columns ``amplitude_deg,period_s,probability``) or
     a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is
     then the probability-weighted mean power (docs/pto.md §3).
+
+    A hull with BEM data (``spec="model-spec/specs/iswec-like.toml"``): the total mean power
+    of its PTOs, all at the one ``c_pto`` varied, in the sea of ``waves`` (``"regular"``:
+    ``wave_height``, ``period``; ``"jonswap"``: ``hs``, ``tp``, ``gamma``, ``spreading``,
+    ``seed``, ``components``; ``heading`` for both), over ``seeds`` records of that sea
+    (``objective="seeds"``, from ``first_seed``), or over a scatter diagram ``sea`` of
+    JONSWAP sea states (columns ``hs,tp,probability``).
     """
     given = dict(locals())
     given.pop("spec")
