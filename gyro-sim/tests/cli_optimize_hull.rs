@@ -293,6 +293,12 @@ fn bad_flag_combinations_on_a_hull_are_usage_errors() {
         (vec!["--seeds", "3"], "--seeds", "--objective seeds"),
         (vec!["--period", "100"], "--period", "BEM data"),
         (vec!["--model", "linear"], "--model", "linear"),
+        // The periods' sum overflows no integer (it once panicked).
+        (
+            vec!["--transient-periods", "18446744073709551615"],
+            "--transient-periods",
+            "step budget",
+        ),
         (vec!["--sea", csv, "--hs", "2"], "--hs", "--sea"),
         (
             vec!["--sea", csv, "--waves", "regular"],

@@ -631,7 +631,7 @@ pub fn prepare(args: &OptimizeArgs) -> Result<Prepared, CliError> {
     };
     let max = gyro_engine::integrate::Options::default().max_steps;
     for period in periods {
-        let span = (args.transient_periods + args.window_periods) as f64 * period;
+        let span = (args.transient_periods as f64 + args.window_periods as f64) * period;
         let shortest = match objective {
             Objective::Seeds { spectrum, .. } => period / spectrum.omega_max_factor,
             _ => period,

@@ -313,7 +313,7 @@ pub fn prepare(args: &OptimizeArgs, read: ReadSpec) -> Result<Prepared, CliError
     let max = gyro_engine::integrate::Options::default().max_steps;
     for (s, _) in &seas {
         WaveField::new(&s.sea, &hydro).map_err(|e| CliError::Usage(format!("--heading: {e}")))?;
-        let span = (args.transient_periods + args.window_periods) as f64 * s.sea.period;
+        let span = (args.transient_periods as f64 + args.window_periods as f64) * s.sea.period;
         let shortest = s
             .sea
             .components

@@ -78,7 +78,7 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> HullCase<'_
             .map(|s| {
                 let period = s.sea.period;
                 let opts = HeadingOptions {
-                    duration: (self.transient_periods + self.window_periods) as f64 * period,
+                    duration: (self.transient_periods as f64 + self.window_periods as f64) * period,
                     transient: self.transient_periods as f64 * period,
                     c_pto: c,
                     rtol: self.rtol,
