@@ -175,6 +175,13 @@ fn a_scatter_diagram_is_the_weighted_sum_of_its_sea_states() {
     let p = sea["mean_power_w"].as_f64().unwrap();
     assert!((p / weighted - 1.0).abs() < 1e-14, "{p} vs {weighted}");
     assert!(cases[0] > 0.0 && cases[1] > cases[0], "{cases:?}");
+    // A diagram of one state is that state's sea, its power listed.
+    let single = dir.path().join("single.csv");
+    fs::write(&single, "hs,tp,probability\n1,6,3\n").unwrap();
+    let one = first_evaluation(&["--sea", s(&single), "--heading", "20"]);
+    assert_eq!(one["cases"][0].as_f64().unwrap(), cases[0]);
+    let p1 = one["mean_power_w"].as_f64().unwrap();
+    assert!((p1 / cases[0] - 1.0).abs() < 1e-15, "{p1} vs {}", cases[0]);
     // The case list gives the same, bit for bit.
     assert_eq!(
         first_evaluation(&["--sea", s(&json_file), "--heading", "20"]),

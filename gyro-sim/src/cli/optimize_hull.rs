@@ -341,7 +341,8 @@ pub fn prepare(args: &OptimizeArgs, read: ReadSpec) -> Result<Prepared, CliError
         .collect();
     let objective = match kind {
         Seas::Records { kappa, .. } => HullObjective::Seeds { kappa },
-        _ => HullObjective::MeanPower,
+        Seas::Scatter(_) => HullObjective::Scatter,
+        Seas::One => HullObjective::MeanPower,
     };
     let summary = seas[0].1.clone();
     Ok(Prepared {
@@ -523,7 +524,7 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport, flavour: &'static str
         seeds,
         kappa,
         objective: match p.objective {
-            HullObjective::MeanPower => "mean-power",
+            HullObjective::MeanPower | HullObjective::Scatter => "mean-power",
             HullObjective::Seeds { .. } => "seeds",
         },
         law: "damper",

@@ -30,6 +30,9 @@ pub struct HullSea {
 pub enum HullObjective {
     /// `Σ p_i P_i / Σ p_i` (one sea: its power).
     MeanPower,
+    /// `Σ p_i P_i / Σ p_i` over a scatter diagram's sea states, each state's power listed
+    /// in the evaluation's `cases`.
+    Scatter,
     /// `mean − κ·std` (the sample standard deviation) over the seas, each an irregular
     /// record of one sea state with its own seed.
     Seeds {
@@ -122,7 +125,7 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> Evaluate
     fn evaluate(&self, bounds: &[Bound], x: &[f64]) -> Result<Point, StudyError> {
         let powers = self.powers(self.c_at(bounds, x)?)?;
         Ok(match self.objective {
-            HullObjective::MeanPower => {
+            HullObjective::MeanPower | HullObjective::Scatter => {
                 let total: f64 = self.seas.iter().map(|s| s.probability).sum();
                 let weighted: f64 = self
                     .seas
@@ -132,7 +135,7 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> Evaluate
                     .sum();
                 Point {
                     power: weighted / total,
-                    cases: (self.seas.len() > 1).then_some(powers),
+                    cases: (self.objective == HullObjective::Scatter).then_some(powers),
                     ..Point::default()
                 }
             }
