@@ -9,33 +9,23 @@
 //!
 //! Target (issue 13): gyro / heyoka ≤ 1.0 on both c_PTO.
 
+mod common;
+
+use common::{DURATION, chirp_case};
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gyro_engine::equations::{Equations, ModelKind};
-use gyro_engine::excitation::{Chirp, Direction, Sweep};
+use gyro_engine::equations::Equations;
+use gyro_engine::excitation::Chirp;
 use gyro_engine::integrate::{NoObserver, Taylor};
 use gyro_engine::pto::PtoLaw;
 use gyro_engine::simulate::{self, Integrator, PowerMeter, RunConfig};
-use model_spec::Spec;
 
-const DURATION: f64 = 30_000.0;
 const TOL: f64 = 1e-9;
 
 fn setup() -> (Equations, Chirp) {
-    let spec = Spec::default_spec();
-    let model = Equations::new(&spec, "default", ModelKind::Full).expect("default spec fits");
-    assert_eq!(model.flavour_name(), "specialised");
-    let chirp = Chirp::new(
-        [0.0, 8f64.to_radians(), 0.0],
-        (3.0, 15.0),
-        DURATION,
-        Direction::Up,
-        Sweep::Frequency,
-    )
-    .expect("valid chirp");
-    (model, chirp)
+    chirp_case()
 }
 
 fn integrators() -> [(&'static str, Integrator); 2] {
@@ -82,5 +72,38 @@ fn chirp(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, chirp);
+/// Four chirps (4°, 8°, 12°, 16°, c_PTO 0), one at a time against one batch of four lanes
+/// (`simulate::batch::run_batch`): what `chirp-map` runs.
+fn batch(c: &mut Criterion) {
+    let (model, _) = setup();
+    let chirps: Vec<Chirp> = [4.0, 8.0, 12.0, 16.0f64]
+        .iter()
+        .map(|a| common::chirp_at(a.to_radians()))
+        .collect();
+    let cfg = RunConfig::new(DURATION, PtoLaw::Constant(0.0))
+        .with_integrator(Integrator::Taylor(Taylor::new(TOL, TOL)));
+    let mut g = c.benchmark_group("taylor_four_chirps_30000s");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(1));
+    g.bench_function("one_at_a_time", |b| {
+        b.iter(|| {
+            for w in &chirps {
+                let o = simulate::run(&model, w, &cfg, &mut NoObserver).expect("the run succeeds");
+                black_box(o.y);
+            }
+        })
+    });
+    let cases: Vec<(&Chirp, RunConfig)> = chirps.iter().map(|w| (w, cfg)).collect();
+    g.bench_function("batch_of_4", |b| {
+        b.iter(|| {
+            let mut obs = [NoObserver; 4];
+            let r = simulate::batch::run_batch(&model, &cases, &mut obs).expect("a batch");
+            black_box(r.len())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, chirp, batch);
 criterion_main!(benches);

@@ -98,22 +98,11 @@ fn finish_file(source: &SpecSource, name: &str, tokens: TokenStream) -> Generate
 
 fn module_file(spec: &Spec, models: &Models) -> TokenStream {
     let structure = spec.structure_fingerprint();
-    let params = &models.parametric.system.parameters;
-    let fields = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let doc = &p.meaning;
-        quote! { #[doc = #doc] pub #n: f64, }
-    });
-    let baked = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let v = float_literal(p.value);
-        quote! { #n: #v, }
-    });
-    let from_spec = params.iter().map(|p| {
-        let n = ident(&p.name);
-        let value = source_tokens(p);
-        quote! { #n: #value, }
-    });
+    let params = params_type(
+        &models.parametric.system.parameters,
+        " The numbers of a spec whose structure is [`STRUCTURE`] (bodies by position).",
+        quote! { let body = |i: usize| spec.body.get(i); },
+    );
     let module_doc = docs::module_doc(spec);
     let mods = ModelKind::ALL.map(|k| ident(k.name()));
     let boxed = boxed_models();
@@ -126,20 +115,7 @@ fn module_file(spec: &Spec, models: &Models) -> TokenStream {
         /// (`model_spec::Spec::structure_fingerprint`).
         pub const STRUCTURE: &str = #structure;
 
-        /// Every number of the spec, by name: the parametric flavour's inputs.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params { #(#fields)* }
-
-        impl Params {
-            /// The numbers the specialised flavour was generated with.
-            pub const BAKED: Params = Params { #(#baked)* };
-
-            /// The numbers of a spec whose structure is [`STRUCTURE`] (bodies by position).
-            pub fn from_spec(spec: &model_spec::Spec) -> Params {
-                let body = |i: usize| spec.body.get(i);
-                Params { #(#from_spec)* }
-            }
-        }
+        #params
 
         #boxed
     }
@@ -149,35 +125,24 @@ fn module_file(spec: &Spec, models: &Models) -> TokenStream {
 /// engine's interfaces (specialised for the baked numbers, else parametric), for the
 /// registry of structures.
 fn boxed_models() -> TokenStream {
-    let arm = |kind: &str, module: TokenStream| {
+    // `series`: the specialised flavour's series program (the full model's only).
+    let arm = |kind: &str, module: TokenStream, series: TokenStream| {
         let variant = ident(&format!("{}{}", kind[..1].to_uppercase(), &kind[1..]));
         quote! {
-            (K::#variant, true) => (Box::new(FnModel(#module::eps_ddot, #kind)), "specialised"),
+            (K::#variant, true) => (Box::new(FnModel(#module::eps_ddot, #kind, #series)), "specialised"),
             (K::#variant, false) => {
                 let k = #module::Constants::new(&p);
                 let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     #module::eps_ddot_parametric(&k, e, d, m, c)
                 };
-                (Box::new(FnModel(f, #kind)), "parametric")
+                (Box::new(FnModel(f, #kind, None)), "parametric")
             }
         }
     };
     let arms = [
-        quote! {
-            (K::Full, true) => (
-                Box::new(SeriesFnModel(full::eps_ddot, "full", taylor::SERIES)),
-                "specialised",
-            ),
-            (K::Full, false) => {
-                let k = full::Constants::new(&p);
-                let f = move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
-                    full::eps_ddot_parametric(&k, e, d, m, c)
-                };
-                (Box::new(FnModel(f, "full")), "parametric")
-            }
-        },
-        arm("linear", quote! { linear }),
-        arm("mathieu", quote! { mathieu }),
+        arm("full", quote! { full }, quote! { Some(taylor::SERIES) }),
+        arm("linear", quote! { linear }, quote! { None }),
+        arm("mathieu", quote! { mathieu }, quote! { None }),
     ];
     quote! {
         /// The model `kind` of a spec of this structure behind the engine's interface,
@@ -190,7 +155,7 @@ fn boxed_models() -> TokenStream {
             kind: crate::equations::ModelKind,
         ) -> Option<(Box<dyn crate::model::EquationOfMotion + Send + Sync>, &'static str)> {
             use crate::equations::ModelKind as K;
-            use crate::model::{FnModel, PlatformMotion, SeriesFnModel};
+            use crate::model::{FnModel, PlatformMotion};
             let p = Params::from_spec(spec);
             Some(match (kind, p == Params::BAKED) {
                 #(#arms)*
@@ -209,6 +174,46 @@ fn boxed_models() -> TokenStream {
                 Box::new(move |e: f64, d: f64, m: &PlatformMotion, c: f64| {
                     jacobian::jacobian_parametric(&k, e, d, m, c)
                 })
+            }
+        }
+    }
+}
+
+/// `Params`, every number of the spec by name, with its baked values and `from_spec`
+/// (documented by `from_spec_doc`; `readers` binds the names the sources read).
+pub(super) fn params_type(
+    params: &[Parameter],
+    from_spec_doc: &str,
+    readers: TokenStream,
+) -> TokenStream {
+    let fields = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let doc = &p.meaning;
+        quote! { #[doc = #doc] pub #n: f64, }
+    });
+    let baked = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let v = float_literal(p.value);
+        quote! { #n: #v, }
+    });
+    let from_spec = params.iter().map(|p| {
+        let n = ident(&p.name);
+        let value = source_tokens(p);
+        quote! { #n: #value, }
+    });
+    quote! {
+        /// Every number of the spec, by name: the parametric flavour's inputs.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params { #(#fields)* }
+
+        impl Params {
+            /// The numbers the specialised flavour was generated with.
+            pub const BAKED: Params = Params { #(#baked)* };
+
+            #[doc = #from_spec_doc]
+            pub fn from_spec(spec: &model_spec::Spec) -> Params {
+                #readers
+                Params { #(#from_spec)* }
             }
         }
     }

@@ -5,10 +5,10 @@
 //! reaction moment), `jacobian.rs`, `linear.rs`, `mathieu.rs` and `energy.rs`
 //! ([`super::tree_models`]); each specialised and parametric.
 
-use super::expr::{emit_body, float_literal, ident};
+use super::expr::{emit_body, ident};
 use super::program::{bound_roots, statements, value};
 use super::tree_models::{energy_file, jacobian_file, linear_file, mathieu_file, module_models};
-use super::{GeneratedFile, SpecSource, finish_file, source_tokens};
+use super::{GeneratedFile, SpecSource, finish_file, params_type};
 use crate::expr::{ExprId, OpCount};
 use crate::mechanics::Flavour;
 use crate::mechanics::tree::TreeSystem;
@@ -51,21 +51,15 @@ fn module_file(spec: &Spec, models: &TreeModels) -> TokenStream {
     let ptos = lit(sys.joint_coordinates().count());
     let waves = lit(sys.free_rotations().count());
     let locked = lit(sys.locked_joints().count());
-    let fields = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let doc = &p.meaning;
-        quote! { #[doc = #doc] pub #name: f64, }
-    });
-    let baked = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let v = float_literal(p.value);
-        quote! { #name: #v, }
-    });
-    let from_spec = sys.parameters.iter().map(|p| {
-        let name = ident(&p.name);
-        let v = source_tokens(p);
-        quote! { #name: #v, }
-    });
+    let params = params_type(
+        &sys.parameters,
+        " The numbers of a spec whose structure is [`STRUCTURE`].",
+        quote! {
+            let body = |i: usize| spec.body.get(i);
+            let hull = || spec.platform.hull.as_ref();
+            let _ = (&body, &hull);
+        },
+    );
     let doc = module_doc(spec, models);
     let model_name = &spec.model.name;
     let models = module_models();
@@ -95,22 +89,7 @@ fn module_file(spec: &Spec, models: &TreeModels) -> TokenStream {
         /// The locked joints: angle inputs.
         pub const LOCKED: usize = #locked;
 
-        /// Every number of the spec, by name: the parametric flavour's inputs.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params { #(#fields)* }
-
-        impl Params {
-            /// The numbers the specialised flavour was generated with.
-            pub const BAKED: Params = Params { #(#baked)* };
-
-            /// The numbers of a spec whose structure is [`STRUCTURE`].
-            pub fn from_spec(spec: &model_spec::Spec) -> Params {
-                let body = |i: usize| spec.body.get(i);
-                let hull = || spec.platform.hull.as_ref();
-                let _ = (&body, &hull);
-                Params { #(#from_spec)* }
-            }
-        }
+        #params
 
         #models
     }
@@ -247,18 +226,39 @@ fn constants_argument(
 }
 
 fn full_file(models: &TreeModels) -> TokenStream {
-    let spec_fns = functions(&models.specialised, Flavour::Specialised);
-    let param_fns = functions(&models.parametric, Flavour::Parametric);
     let p = &models.parametric;
     let constants = constants_type(&p.system, &p.hoisted.constants, p.ops_once);
-    quote! {
+    let doc = quote! {
         //! The full model: q̈ from `M(q) q̈ = F(q, q̇, t)` and the reaction moment on the
         //! platform, specialised and parametric.
+    };
+    flavours_file(doc, constants, both_flavours(models, functions))
+}
+
+/// The functions `f` emits for each flavour, the specialised first.
+pub(super) fn both_flavours(
+    models: &TreeModels,
+    f: impl Fn(&TreeDerivation, Flavour) -> TokenStream,
+) -> TokenStream {
+    let specialised = f(&models.specialised, Flavour::Specialised);
+    let parametric = f(&models.parametric, Flavour::Parametric);
+    quote! { #specialised #parametric }
+}
+
+/// A file of a tree's model in both flavours: its module documentation `doc`, what its
+/// functions read (`Params`, `PlatformMotion`), the `items` before them (the parametric
+/// flavour's `Constants` type) and the `functions`.
+pub(super) fn flavours_file(
+    doc: TokenStream,
+    items: TokenStream,
+    functions: TokenStream,
+) -> TokenStream {
+    quote! {
+        #doc
         use super::Params;
         use crate::model::PlatformMotion;
-        #constants
-        #spec_fns
-        #param_fns
+        #items
+        #functions
     }
 }
 
@@ -327,6 +327,13 @@ impl<'a> Reading<'a> {
         flavour: Flavour,
         q_ddot: bool,
     ) -> Reading<'a> {
+        // The specialised flavour's constants are numbers, folded: none are hoisted, so
+        // its functions take no `k` (the emitters pass both flavours' constants as they
+        // are).
+        assert!(
+            matches!(flavour, Flavour::Parametric) || constants.is_empty(),
+            "the specialised flavour hoisted constants"
+        );
         let mut read = leaves(sys, q_ddot);
         for (i, &(e, _)) in constants.iter().enumerate() {
             let i = lit(i);

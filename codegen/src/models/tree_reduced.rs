@@ -174,14 +174,21 @@ fn assemble(
 }
 
 fn check(sys: &TreeSystem, kind: ModelKind) -> Result<(), DeriveError> {
-    sys.pool
-        .check_finite()
-        .map_err(|source| DeriveError::NonFinite {
-            flavour: sys.flavour,
-            stage: Stage::Model(kind),
-            source,
-            fields: Vec::new(),
-        })
+    super::check_finite(&sys.pool, sys.flavour, Stage::Model(kind))
+}
+
+/// `outputs` with their parameter-only work hoisted out (the run-time symbols of
+/// [`runtime_symbols`] varying), once every number of the pool is checked finite: a
+/// non-finite one is refused as a [`DeriveError::NonFinite`] of `stage`.
+pub(super) fn hoist_checked(
+    sys: &mut TreeSystem,
+    outputs: &[ExprId],
+    stage: Stage,
+) -> Result<Hoisted, DeriveError> {
+    let runtime = runtime_symbols(sys);
+    let hoisted = sys.pool.hoist_invariants(outputs, &runtime);
+    super::check_finite(&sys.pool, sys.flavour, stage)?;
+    Ok(hoisted)
 }
 
 /// The symbols the emitted code reads at run time.

@@ -20,8 +20,8 @@ use super::CliError;
 use super::args::{HarmonicArgs, Num, SpecArgs, TreeArgs, WaveArgs, damping, num};
 use super::budget;
 use super::study::{
-    PlotFile, ReportArgs, SteadyArgs, ToleranceArgs, check_plot, emit, emit_json, power,
-    regime_words, sig, study_failed, to_json,
+    PlotFile, ReportArgs, SteadyArgs, check_plot, emit, emit_json, power, regime_words, sig,
+    study_failed, to_json,
 };
 use super::study_model::{HullSea, load_study_in};
 use gyro_plot::studies::{self, Labels};
@@ -32,13 +32,7 @@ use gyro_plot::studies::{self, Labels};
 #[command(mut_arg("quiet", |a| a.help("No notes on stderr")))]
 pub struct RegimeArgs {
     #[command(flatten)]
-    pub spec: SpecArgs,
-
-    #[command(flatten)]
-    pub waves: HarmonicArgs,
-
-    #[command(flatten)]
-    pub tree: TreeArgs,
+    pub case: CaseArgs,
 
     /// A hull with BEM data: regular waves (`--waves regular --wave-height H --heading
     /// DEG`) at --period.
@@ -52,9 +46,6 @@ pub struct RegimeArgs {
     #[command(flatten)]
     pub steady: SteadyArgs,
 
-    #[command(flatten)]
-    pub tolerances: ToleranceArgs,
-
     /// Write a PNG (1600×900) of the steady state: dε/dt over the classified window with
     /// the dε/dt_m marked, and the window's phase portrait; the name must end in .png.
     #[arg(long, value_name = "FILE.png")]
@@ -64,7 +55,22 @@ pub struct RegimeArgs {
     pub report: ReportArgs,
 }
 
-/// A checked harmonic case, ready to run: what `regime` and `sweep-pto` share.
+/// The flags of one harmonic case (`regime`, `sweep-pto`, `attractors`, `basins`): the
+/// spec and model, the amplitudes and period, a tree's flags; checked into a [`Case`].
+#[derive(Debug, Args)]
+pub struct CaseArgs {
+    #[command(flatten)]
+    pub spec: SpecArgs,
+
+    #[command(flatten)]
+    pub waves: HarmonicArgs,
+
+    #[command(flatten)]
+    pub tree: TreeArgs,
+}
+
+/// A checked harmonic case, ready to run: what `regime`, `sweep-pto` and the censuses
+/// share.
 pub struct Case {
     pub equations: StudyModel,
     pub jacobian: Option<Jacobian>,
@@ -86,15 +92,13 @@ impl Case {
     /// `command` that puts a hull with BEM data in regular waves (`None`: it refuses
     /// hulls).
     pub fn new(
-        spec: &SpecArgs,
-        tree: &TreeArgs,
-        waves: &HarmonicArgs,
+        flags: &CaseArgs,
         steady: &SteadyArgs,
-        tol: &ToleranceArgs,
         (command, sea): (&str, Option<&WaveArgs>),
     ) -> Result<Case, CliError> {
+        let CaseArgs { spec, waves, tree } = flags;
         let (excitation, _) = waves.build()?;
-        let options = steady.options(tol)?;
+        let options = steady.options()?;
         check_steady_work(&options, excitation.period())?;
         let sea = sea.map(|waves| HullSea {
             waves,
@@ -171,9 +175,9 @@ fn check_steady_work(o: &RegimeOptions, period: f64) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `gyro-sim regime --json`: the report (the fields of docs/cli.md §4) and the case.
+/// The case at the head of a `--json` output (`regime`, `sweep-pto`, the censuses).
 #[derive(Serialize)]
-struct RegimeJson<'a> {
+pub struct CaseJson<'a> {
     model: &'static str,
     spec: &'a str,
     /// The chosen coordinate of a spec of several (docs/cli.md §2.2).
@@ -183,9 +187,46 @@ struct RegimeJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     waves: Option<&'a gyro_engine::output::WavesSummary>,
     amplitude_deg: [f64; 3],
+}
+
+/// A steady state's periods in a `--json` output.
+#[derive(Serialize)]
+pub struct SteadyJson {
     transient_periods: usize,
     window_periods: usize,
     lyapunov_periods: usize,
+}
+
+impl Case {
+    /// The case's fields at the head of a `--json` output.
+    pub fn json(&self) -> CaseJson<'_> {
+        CaseJson {
+            model: self.equations.name(),
+            spec: &self.spec_origin,
+            coordinate: self.coordinate.as_deref(),
+            waves: self.sea.as_ref(),
+            amplitude_deg: self.amplitude_deg,
+        }
+    }
+
+    /// The steady state's periods, for a `--json` output.
+    pub fn steady_json(&self) -> SteadyJson {
+        let o = &self.options;
+        SteadyJson {
+            transient_periods: o.transient_periods,
+            window_periods: o.window_periods,
+            lyapunov_periods: o.lyapunov_periods,
+        }
+    }
+}
+
+/// `gyro-sim regime --json`: the report (the fields of docs/cli.md §4) and the case.
+#[derive(Serialize)]
+struct RegimeJson<'a> {
+    #[serde(flatten)]
+    case: CaseJson<'a>,
+    #[serde(flatten)]
+    steady: SteadyJson,
     #[serde(flatten)]
     report: &'a RegimeReport,
     provenance: &'a gyro_engine::provenance::Provenance,
@@ -199,28 +240,15 @@ fn prepare(args: &RegimeArgs) -> Result<(Case, f64), CliError> {
         .map(|n| damping("--c-pto", n))
         .transpose()?;
     check_plot(args.plot.as_deref(), &[])?;
-    let case = Case::new(
-        &args.spec,
-        &args.tree,
-        &args.waves,
-        &args.steady,
-        &args.tolerances,
-        ("regime", Some(&args.sea)),
-    )?;
+    let case = Case::new(&args.case, &args.steady, ("regime", Some(&args.sea)))?;
     let c_pto = c_pto.unwrap_or(case.spec_c_pto);
     Ok((case, c_pto))
 }
 
 fn report_json<'a>(case: &'a Case, report: &'a RegimeReport) -> RegimeJson<'a> {
     RegimeJson {
-        model: case.equations.name(),
-        spec: &case.spec_origin,
-        coordinate: case.coordinate.as_deref(),
-        waves: case.sea.as_ref(),
-        amplitude_deg: case.amplitude_deg,
-        transient_periods: case.options.transient_periods,
-        window_periods: case.options.window_periods,
-        lyapunov_periods: case.options.lyapunov_periods,
+        case: case.json(),
+        steady: case.steady_json(),
         report,
         provenance: &case.provenance,
     }
