@@ -190,14 +190,13 @@ class _ContinuationFlags(_Model, _Harmonic, total=False):
     max_branches: _Count
 
 
-class _OptimizeFlags(_Model, _Harmonic, _PtoLaw, _Tolerances, total=False):
+class _OptimizeFlags(_Model, _Harmonic, _PtoLaw, _Sea, _Tolerances, total=False):
     objective: _Text
     margin_delta: _Num
     basin_samples: _Count
     basin_seed: _Count
     hs_deg: _Num
-    tp: _Num
-    gamma: _Num
+    heading: _Num
     seeds: _Count
     first_seed: _Count
     kappa: _Num
@@ -648,6 +647,13 @@ def optimize(
     ``sea``: a scatter diagram (``.csv``, columns ``amplitude_deg,period_s,probability``) or
     a case list (``.json``) of pitch cases instead of the harmonic keywords; the objective is
     then the probability-weighted mean power (docs/pto.md §3).
+
+    A hull with BEM data (``spec="model-spec/specs/iswec-like.toml"``): the total mean power
+    of its PTOs, all at the one ``c_pto`` varied, in the sea of ``waves`` (``"regular"``:
+    ``wave_height``, ``period``; ``"jonswap"``: ``hs``, ``tp``, ``gamma``, ``spreading``,
+    ``seed``, ``components``; ``heading`` for both), over ``seeds`` records of that sea
+    (``objective="seeds"``, from ``first_seed``), or over a scatter diagram ``sea`` of
+    JONSWAP sea states (columns ``hs,tp,probability``).
     """
     given = {"vary": vary, "sea": None if sea is None else _os.fspath(sea), **flags}
     return StudyResult(_study("optimize", spec, given))
