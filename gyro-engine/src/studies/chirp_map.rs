@@ -239,6 +239,31 @@ fn chirp_batch(
         .collect())
 }
 
+/// The responses to `cases` (amplitude in degrees, direction) on one thread: in one
+/// batch of lockstep lanes where the Taylor method runs them and there are three or four
+/// (each the same to the last bit as [`chirp_response`]), one at a time otherwise.
+pub fn chirp_group<R: OneCoordinate + ?Sized>(
+    model: &R,
+    cases: &[(f64, Direction)],
+    opts: &ChirpMapOptions,
+) -> Result<Vec<ChirpResponse>, StudyError> {
+    match (model.equation(), cases) {
+        (Some(m), [(a, d), ..]) if super::batch_fits(cases.len()) => {
+            if matches!(
+                chirp_case(Some(m), *a, *d, opts)?.1.integrator,
+                Integrator::Taylor(_)
+            ) {
+                return chirp_batch(m, cases, opts);
+            }
+        }
+        _ => {}
+    }
+    cases
+        .iter()
+        .map(|&(a, d)| chirp_response(model, a, d, opts))
+        .collect()
+}
+
 /// Responses for every amplitude and direction, in parallel, in input order
 /// (amplitude-major). Where the Taylor method runs them (a model with series), they run
 /// in batches of [`LANES`](crate::series::LANES) lanes (`par_batched`); the responses

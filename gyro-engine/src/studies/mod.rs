@@ -30,7 +30,8 @@ pub use attractors::{
     grid_states, quasi_random_states,
 };
 pub use chirp_map::{
-    ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_map, chirp_response,
+    ChirpMapOptions, ChirpResponse, ChirpWindow, SeriesPoint, chirp_group, chirp_map,
+    chirp_response,
 };
 pub use heading::{
     HeadingOptions, HeadingPoint, hull_heading_sweep, prescribed_heading_sweep, slope_split,
@@ -44,7 +45,8 @@ pub use power_map::{
 };
 pub use regime::{RegimeOptions, RegimeReport, SteadyState, regime};
 pub use sweep::{
-    RampOptimum, RampPoint, RampSweep, SweepOptimum, best, optimum, ramp_sweep, sweep_fixed,
+    RampOptimum, RampPoint, RampSweep, SweepOptimum, best, optimum, ramp_group, ramp_sweep,
+    sweep_fixed,
 };
 
 /// A study that could not be carried out.
@@ -129,14 +131,13 @@ where
     C: Sync,
     R: Send,
 {
-    const BATCH_AT_LEAST: usize = 3;
     if !batched {
         return par_cases(cases, progress, one);
     }
     let groups: Vec<&[C]> = cases
         .chunks(crate::series::LANES)
         .flat_map(|g| {
-            if g.len() >= BATCH_AT_LEAST {
+            if batch_fits(g.len()) {
                 vec![g]
             } else {
                 g.chunks(1).collect()
@@ -154,6 +155,12 @@ where
         r
     })?;
     Ok(done.into_iter().flatten().collect())
+}
+
+/// Whether `n` cases are worth a batch: at most [`LANES`](crate::series::LANES), and at
+/// least three (a round costs the same however many lanes it fills).
+pub(crate) fn batch_fits(n: usize) -> bool {
+    (3..=crate::series::LANES).contains(&n)
 }
 
 /// A function of time (c_PTO, the forcing period) boxed for a window analyser.

@@ -99,6 +99,39 @@ pub fn ramp_sweep<R: OneCoordinate + ?Sized>(
     Ok(analysis.finish())
 }
 
+/// The ramps `c0 → c1` over `ramp_periods` periods of each of `excitations`, on one
+/// thread: in one batch of lockstep lanes where the Taylor method runs them and there are
+/// three or four (each the same to the last bit as [`ramp_sweep`]), one at a time
+/// otherwise.
+pub fn ramp_group<R: OneCoordinate + ?Sized>(
+    model: &R,
+    excitations: &[Harmonic],
+    c0: f64,
+    c1: f64,
+    ramp_periods: usize,
+    opts: &RegimeOptions,
+) -> Result<Vec<RampSweep>, StudyError> {
+    if let Some(m) = model
+        .equation()
+        .filter(|_| super::batch_fits(excitations.len()))
+    {
+        let ramps: Vec<Ramp<'_>> = excitations
+            .iter()
+            .map(|e| Ramp::new(Some(m), e, c0, c1, ramp_periods, opts))
+            .collect();
+        if ramps
+            .iter()
+            .all(|r| matches!(r.cfg.integrator, crate::simulate::Integrator::Taylor(_)))
+        {
+            return ramp_batch(m, &ramps);
+        }
+    }
+    excitations
+        .iter()
+        .map(|e| ramp_sweep(model, e, c0, c1, ramp_periods, opts))
+        .collect()
+}
+
 /// One ramp run: its excitation, law and configuration.
 pub(crate) struct Ramp<'e> {
     excitation: &'e Harmonic,

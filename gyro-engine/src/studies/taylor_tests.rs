@@ -231,7 +231,11 @@ fn power_map_in_batches_equals_one_case_at_a_time() {
         for &a in &amplitudes {
             let alone = power_point(&model, p, a, &opts).unwrap();
             assert!(alone.best_mean_power_w > 0.0);
-            assert!(map[k] == alone, "T = {p} s, {a}°: {:?} vs {alone:?}", map[k]);
+            assert!(
+                map[k] == alone,
+                "T = {p} s, {a}°: {:?} vs {alone:?}",
+                map[k]
+            );
             k += 1;
         }
     }

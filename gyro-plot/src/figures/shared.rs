@@ -88,37 +88,45 @@ fn chirp_options(s: &Settings) -> ChirpMapOptions {
     }
 }
 
-/// One case of the shared pass.
+/// One task of the shared pass: a few cases of one kind (four chirps or ramps run in one
+/// batch of lockstep lanes where the Taylor method runs them: `studies::chirp_group`,
+/// `ramp_group`), or one steady state.
 enum Job {
-    /// A chirp at this amplitude (degrees) and direction.
-    Chirp(f64, Direction),
-    /// A c_PTO ramp at this forcing period (s) and amplitude (degrees).
-    Ramp(f64, f64),
+    /// Chirps at these amplitudes (degrees) and directions.
+    Chirps(Vec<(f64, Direction)>),
+    /// c_PTO ramps at these forcing periods (s) and amplitudes (degrees).
+    Ramps(Vec<(f64, f64)>),
     /// The steady state at T = 5 s, 8° pitch and this c_PTO (N m s/rad).
     Fixed(f64),
 }
 
-/// A case done.
+/// A task done.
 enum Done {
-    Chirp(Box<ChirpResponse>),
-    Ramp(Box<RampCase>),
+    Chirps(Vec<ChirpResponse>),
+    Ramps(Vec<RampCase>),
     Fixed(Box<RegimeReport>),
 }
 
-/// The cases, in the order their results are kept: the up-chirps, the 8° down-chirp,
-/// the ramp grid period-major, the T = 5 s sweep.
+/// The tasks, in the order their results are kept: the up-chirps and the 8° down-chirp,
+/// the ramp grid period-major (both in groups of four), the T = 5 s sweep.
 fn jobs(settings: &Settings) -> Vec<Job> {
-    let mut jobs: Vec<Job> = settings
+    let mut chirps: Vec<(f64, Direction)> = settings
         .chirp_amplitudes
         .iter()
-        .map(|&a| Job::Chirp(a, Direction::Up))
+        .map(|&a| (a, Direction::Up))
         .collect();
-    jobs.push(Job::Chirp(8.0, Direction::Down));
-    for &p in &settings.ramp_periods {
-        for &a in &settings.ramp_amplitudes {
-            jobs.push(Job::Ramp(p, a));
-        }
-    }
+    chirps.push((8.0, Direction::Down));
+    let ramps: Vec<(f64, f64)> = settings
+        .ramp_periods
+        .iter()
+        .flat_map(|&p| settings.ramp_amplitudes.iter().map(move |&a| (p, a)))
+        .collect();
+    let lanes = gyro_engine::series::LANES;
+    let mut jobs: Vec<Job> = chirps
+        .chunks(lanes)
+        .map(|g| Job::Chirps(g.to_vec()))
+        .collect();
+    jobs.extend(ramps.chunks(lanes).map(|g| Job::Ramps(g.to_vec())));
     jobs.extend(settings.c_values().into_iter().map(Job::Fixed));
     jobs
 }
@@ -136,25 +144,48 @@ struct JobContext<'a> {
 impl JobContext<'_> {
     fn run(&self, job: &Job) -> Result<Done, StudyError> {
         let s = self.settings;
-        match *job {
-            Job::Chirp(a, d) => studies::chirp_response(self.full, a, d, &self.chirp)
-                .map(|r| Done::Chirp(Box::new(r))),
-            Job::Ramp(p, a) => Harmonic::from_degrees([0.0, a, 0.0], p)
-                .map_err(StudyError::from)
-                .and_then(|exc| {
-                    studies::ramp_sweep(self.full, &exc, 0.0, s.c_max, s.ramp_cycles, &s.regime)
-                })
-                .map(|sweep| {
-                    Done::Ramp(Box::new(RampCase {
-                        period: p,
-                        amplitude_deg: a,
-                        sweep,
-                    }))
-                }),
+        match job {
+            Job::Chirps(cases) => {
+                studies::chirp_group(self.full, cases, &self.chirp).map(Done::Chirps)
+            }
+            Job::Ramps(cases) => {
+                let excitations = cases
+                    .iter()
+                    .map(|&(p, a)| Harmonic::from_degrees([0.0, a, 0.0], p))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let sweeps = studies::ramp_group(
+                    self.full,
+                    &excitations,
+                    0.0,
+                    s.c_max,
+                    s.ramp_cycles,
+                    &s.regime,
+                )?;
+                Ok(Done::Ramps(
+                    cases
+                        .iter()
+                        .zip(sweeps)
+                        .map(|(&(period, amplitude_deg), sweep)| RampCase {
+                            period,
+                            amplitude_deg,
+                            sweep,
+                        })
+                        .collect(),
+                ))
+            }
             Job::Fixed(c) => {
-                studies::regime(self.full, Some(self.jacobian), &self.t5, c, &s.regime)
+                studies::regime(self.full, Some(self.jacobian), &self.t5, *c, &s.regime)
                     .map(|r| Done::Fixed(Box::new(r)))
             }
+        }
+    }
+
+    /// How many cases a task holds (its ticks on the progress bar).
+    fn cases(job: &Job) -> usize {
+        match job {
+            Job::Chirps(c) => c.len(),
+            Job::Ramps(c) => c.len(),
+            Job::Fixed(_) => 1,
         }
     }
 }
@@ -182,7 +213,9 @@ pub(super) fn compute(
         .with_max_len(1)
         .map(|job| {
             let r = context.run(job);
-            progress.tick();
+            for _ in 0..JobContext::cases(job) {
+                progress.tick();
+            }
             r.map_err(study_failed(0))
         })
         .collect::<Result<_, _>>()?;
@@ -192,9 +225,16 @@ pub(super) fn compute(
     let mut fixed_t5 = Vec::new();
     for d in done {
         match d {
-            Done::Chirp(c) if c.direction == Direction::Down.to_string() => chirp_down_8 = Some(*c),
-            Done::Chirp(c) => chirps_up.push(*c),
-            Done::Ramp(r) => ramps.push(*r),
+            Done::Chirps(cs) => {
+                for c in cs {
+                    if c.direction == Direction::Down.to_string() {
+                        chirp_down_8 = Some(c);
+                    } else {
+                        chirps_up.push(c);
+                    }
+                }
+            }
+            Done::Ramps(rs) => ramps.extend(rs),
             Done::Fixed(r) => fixed_t5.push(*r),
         }
     }

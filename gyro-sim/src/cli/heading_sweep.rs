@@ -24,7 +24,7 @@ use super::args::{MAX_AMPLITUDE_DEG, Num, ReadSpec, SpecArgs, TreeArgs, WaveArgs
 use super::budget;
 use super::progress::CaseBar;
 use super::simulate::short;
-use super::simulate_hull::{is_hull, load_hydro, refuse_wave_flags, sea_text};
+use super::simulate_hull::{SMALL_STATES, is_hull, load_hydro, refuse_wave_flags, sea_text};
 use super::simulate_tree::{TreeSetup, require_full, visit_model};
 use super::study::{
     List, PlotFile, ReportArgs, ToleranceArgs, check_plot, emit, emit_json, list, power, sig,
@@ -315,9 +315,6 @@ struct HullVisit<'a> {
     opts: &'a HeadingOptions,
     progress: &'a dyn Progress,
 }
-
-/// The smaller state a hull run can take (as `simulate`'s).
-const SMALL_STATES: usize = 16;
 
 impl TreeVisitor for HullVisit<'_> {
     type Output = Result<(Vec<HeadingPoint>, &'static str), CliError>;

@@ -398,21 +398,7 @@ fn seeds_objective(args: &OptimizeArgs) -> Result<Objective, CliError> {
         Some(g) => g.value,
         None => 3.3,
     };
-    let seeds = args.seeds.unwrap_or(8);
-    if !(2..=1000).contains(&seeds) {
-        return Err(CliError::flag(
-            "--seeds",
-            "from 2 to 1000 records",
-            &seeds.to_string(),
-        ));
-    }
-    let kappa = match &args.kappa {
-        Some(k) if !(k.value.is_finite() && k.value >= 0.0) => {
-            return Err(CliError::flag("--kappa", "a weight ≥ 0", &k.text));
-        }
-        Some(k) => k.value,
-        None => 1.0,
-    };
+    let (seeds, kappa) = seed_records(args)?;
     let spectrum = Jonswap {
         hs: hs.value.to_radians(),
         tp: tp_value,
@@ -441,6 +427,27 @@ pub struct Prepared {
 }
 
 /// A usage error naming the first harmonic flag given explicitly, which `with` replaces.
+/// `--seeds` (how many irregular records, 8 by default) and `--kappa` (the weight of
+/// their spread, 1 by default) of the `seeds` objective, checked.
+pub(super) fn seed_records(args: &OptimizeArgs) -> Result<(usize, f64), CliError> {
+    let seeds = args.seeds.unwrap_or(8);
+    if !(2..=1000).contains(&seeds) {
+        return Err(CliError::flag(
+            "--seeds",
+            "from 2 to 1000 records",
+            &seeds.to_string(),
+        ));
+    }
+    let kappa = match &args.kappa {
+        Some(k) if !(k.value.is_finite() && k.value >= 0.0) => {
+            return Err(CliError::flag("--kappa", "a weight ≥ 0", &k.text));
+        }
+        Some(k) => k.value,
+        None => 1.0,
+    };
+    Ok((seeds, kappa))
+}
+
 fn refuse_harmonic_flags(with: &str) -> Result<(), CliError> {
     match ["roll_deg", "pitch_deg", "yaw_deg", "period"]
         .into_iter()

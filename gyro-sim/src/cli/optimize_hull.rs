@@ -19,7 +19,9 @@ use serde::Serialize;
 use super::CliError;
 use super::args::{Num, ReadSpec, TreeArgs, WaveArgs};
 use super::budget;
-use super::optimize::{ObjectiveArg, OptimizeArgs, search_flags, search_start, vary_bounds};
+use super::optimize::{
+    ObjectiveArg, OptimizeArgs, search_flags, search_start, seed_records, vary_bounds,
+};
 use super::pto_law::LawArg;
 use super::sea::{HullSeaCase, read_hull};
 use super::simulate::short;
@@ -255,21 +257,7 @@ fn seas(
                     .to_owned(),
             ));
         }
-        let seeds = args.seeds.unwrap_or(8);
-        if !(2..=1000).contains(&seeds) {
-            return Err(CliError::flag(
-                "--seeds",
-                "from 2 to 1000 records",
-                &seeds.to_string(),
-            ));
-        }
-        let kappa = match &args.kappa {
-            Some(k) if !(k.value.is_finite() && k.value >= 0.0) => {
-                return Err(CliError::flag("--kappa", "a weight ≥ 0", &k.text));
-            }
-            Some(k) => k.value,
-            None => 1.0,
-        };
+        let (seeds, kappa) = seed_records(args)?;
         no_period("--waves jonswap (its peak period is --tp)")?;
         let first = args.first_seed.unwrap_or(1);
         let seas = (0..seeds as u64)
