@@ -31,7 +31,7 @@ use model_spec::{CoordinateKind, Rotation, Spec};
 
 use super::CliError;
 use super::args::{ReadSpec, WaveArgs};
-use super::outputs::{Closed, Columns, RunOutputs};
+use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
 use super::simulate::{CheckedFlags, SimulateArgs, Simulated, integrator_text, run_failed, short};
 use super::simulate_tree::{
@@ -142,18 +142,9 @@ pub fn run(
     let plan = plan(a, c, &read)?;
     let report = visit_model(a.spec.model, &read, Visit { plan: &plan, keep })??;
     let summary = summary(&plan, &report);
-    Ok(Simulated {
-        human: if keep {
-            String::new()
-        } else {
-            human(&plan, &summary)
-        },
-        summary,
-        columns: report.columns,
-        rows: report.rows,
-        csv_renamed: report.csv_renamed,
-        stdout_closed: report.stdout_closed,
-    })
+    Ok(Simulated::new(summary, report.written, keep, |s| {
+        human(&plan, s)
+    }))
 }
 
 fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, CliError> {
@@ -226,10 +217,7 @@ struct HullReport {
     meters: Vec<PowerMeter>,
     max_total_w: f64,
     flavour: &'static str,
-    rows: u64,
-    csv_renamed: bool,
-    stdout_closed: bool,
-    columns: Option<Columns>,
+    written: Written,
     energy: Option<EnergyAccount>,
     wall_time_s: f64,
 }
@@ -389,15 +377,9 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         TreeRunError::Integrate(e) => run_failed(e),
     })?;
     let total_mean: f64 = meters.iter().map(PowerMeter::mean_w).sum();
-    let (rows, csv_renamed, stdout_closed, columns) =
-        match outputs.close(|| labels(p, model.flavour_name(), total_mean, max_total_w))? {
-            Closed::Done {
-                rows,
-                csv_renamed,
-                columns,
-            } => (rows, csv_renamed, false, columns),
-            Closed::StdoutClosed { rows } => (rows, false, true, None),
-        };
+    let written = outputs
+        .close(|| labels(p, model.flavour_name(), total_mean, max_total_w))?
+        .into();
     let end: Outcome<P> = end;
     Ok(HullReport {
         end_t: end.t,
@@ -406,10 +388,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         meters,
         max_total_w,
         flavour: model.flavour_name(),
-        rows,
-        csv_renamed,
-        stdout_closed,
-        columns,
+        written,
         energy: energy.account(),
         wall_time_s: started.elapsed().as_secs_f64(),
     })
@@ -494,7 +473,7 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
         steps_rejected: r.stats.rejected,
         rhs_evaluations: r.stats.rhs_evals,
         wall_time_s: r.wall_time_s,
-        rows_written: r.rows,
+        rows_written: r.written.rows,
         out: p.out.as_ref().map(|x| x.display().to_string()),
         plot: p.plot.as_ref().map(|x| x.display().to_string()),
         provenance: Provenance::of_this_process(p.source.clone(), p.model.name(), r.flavour),
