@@ -1011,6 +1011,20 @@ fn plot_labels(p: &Prepared, r: &OptimizeReport) -> Labels {
     }
 }
 
+/// The human summary's robustness lines: the change of the objective at ±5 % of each
+/// variable.
+pub(super) fn robustness_lines(r: &OptimizeReport) -> impl Iterator<Item = String> + '_ {
+    let pct = |c: Option<f64>| c.map_or("failed".to_owned(), |c| format!("{:+.3} %", 100.0 * c));
+    r.robustness.iter().map(move |rb| {
+        format!(
+            "  robustness  {} × 0.95: {}, × 1.05: {}",
+            rb.variable,
+            pct(rb.change[0]),
+            pct(rb.change[1])
+        )
+    })
+}
+
 fn human(p: &Prepared, r: &OptimizeReport) -> String {
     let [roll, pitch, yaw] = p.amplitude_deg;
     let point = |x: &[f64]| {
@@ -1076,15 +1090,6 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             r.termination
         ),
     ];
-    for rb in &r.robustness {
-        let pct =
-            |c: Option<f64>| c.map_or("failed".to_owned(), |c| format!("{:+.3} %", 100.0 * c));
-        lines.push(format!(
-            "  robustness  {} × 0.95: {}, × 1.05: {}",
-            rb.variable,
-            pct(rb.change[0]),
-            pct(rb.change[1])
-        ));
-    }
+    lines.extend(robustness_lines(r));
     lines.join("\n")
 }

@@ -20,7 +20,8 @@ use super::CliError;
 use super::args::{Num, ReadSpec, TreeArgs, WaveArgs};
 use super::budget;
 use super::optimize::{
-    ObjectiveArg, OptimizeArgs, search_flags, search_start, seed_records, vary_bounds,
+    ObjectiveArg, OptimizeArgs, robustness_lines, search_flags, search_start, seed_records,
+    vary_bounds,
 };
 use super::pto_law::LawArg;
 use super::sea::{HullSeaCase, read_hull};
@@ -578,16 +579,7 @@ fn human(p: &Prepared, r: &OptimizeReport) -> String {
             ));
         }
     }
-    for rb in &r.robustness {
-        let pct =
-            |c: Option<f64>| c.map_or("failed".to_owned(), |c| format!("{:+.3} %", 100.0 * c));
-        lines.push(format!(
-            "  robustness  {} × 0.95: {}, × 1.05: {}",
-            rb.variable,
-            pct(rb.change[0]),
-            pct(rb.change[1])
-        ));
-    }
+    lines.extend(robustness_lines(r));
     lines.join("\n")
 }
 
