@@ -30,7 +30,7 @@
 //! census does not depend on the thread count.
 
 use super::continuation::GyroAt;
-use super::regime::{RegimeOptions, SteadyState, lyapunov_at, steady_state};
+use super::regime::{RegimeOptions, SteadyState, lyapunov_at, steady_group, steady_state};
 use super::{Progress, StudyError};
 use crate::analysis::{BranchCount, BranchCriterion};
 use crate::equations::Jacobian;
@@ -39,7 +39,7 @@ use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{Complex, Shooting, flow, shoot};
 use crate::pto::PtoLaw;
-use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
+use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 
 /// Settings of a census.
@@ -194,10 +194,34 @@ pub fn census<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Census, StudyError> {
     progress.begin(states.len() as u64);
-    let outcomes = super::par_cases(states, progress, |&y0| {
-        let opts = RegimeOptions { y0, ..*regime };
-        converged_steady_state(model, jacobian, excitation, c_pto, &opts)
-    })?;
+    // The steady states in batches of lockstep lanes where the Taylor method runs them
+    // (each the same to the last bit as alone), then each one's orbit.
+    let batched = model.equation().is_some()
+        && matches!(
+            super::regime::steady_run(model, excitation, c_pto, regime)
+                .1
+                .integrator,
+            Integrator::Taylor(_)
+        );
+    let outcomes = super::par_batched(
+        states,
+        progress,
+        batched,
+        |&y0| {
+            let opts = RegimeOptions { y0, ..*regime };
+            converged_steady_state(model, jacobian, excitation, c_pto, &opts)
+        },
+        |group| {
+            let cases: Vec<(f64, RegimeOptions)> = group
+                .iter()
+                .map(|&y0| (c_pto, RegimeOptions { y0, ..*regime }))
+                .collect();
+            steady_group(model, excitation, &cases)?
+                .into_iter()
+                .map(|s| converged_from(model, jacobian, excitation, c_pto, s))
+                .collect()
+        },
+    )?;
     census_from(model, jacobian, excitation, c_pto, states, regime, outcomes)
 }
 
@@ -248,7 +272,18 @@ pub fn converged_steady_state<R: OneCoordinate + ?Sized>(
     c_pto: f64,
     opts: &RegimeOptions,
 ) -> Result<(SteadyState, Option<Vec<Complex>>), StudyError> {
-    let mut s = steady_state(model, excitation, c_pto, opts)?;
+    let s = steady_state(model, excitation, c_pto, opts)?;
+    converged_from(model, jacobian, excitation, c_pto, s)
+}
+
+/// [`converged_steady_state`] from the steady state `s` already run.
+fn converged_from<R: OneCoordinate + ?Sized>(
+    model: &R,
+    jacobian: Option<&Jacobian>,
+    excitation: &Harmonic,
+    c_pto: f64,
+    mut s: SteadyState,
+) -> Result<(SteadyState, Option<Vec<Complex>>), StudyError> {
     let orbit = match (model.equation(), jacobian) {
         (Some(eq), Some(j)) => converge(eq, j, excitation, c_pto, &s)?,
         _ => None,

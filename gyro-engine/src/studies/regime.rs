@@ -6,17 +6,19 @@
 //! the tangent vector to align with the most expanding direction, then the average over
 //! `lyapunov_periods`.
 
-use super::{StudyError, count};
+use super::{StudyError, TimeFn, count};
 use crate::analysis::{
     LyapunovOptions, StroboscopicSampler, WindowAnalyzer, WindowSummary, gyro_variational,
     largest_lyapunov,
 };
 use crate::equations::Jacobian;
 use crate::excitation::{Excitation, Harmonic};
-use crate::integrate::{State, Step};
+use crate::integrate::{Observer, State, Step};
 use crate::pto::PtoLaw;
-use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
+use crate::simulate::batch::run_batch;
+use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 /// Forcing periods of the Lyapunov run that are not averaged: the tangent vector starts
 /// in an arbitrary direction, (1, 1)/√2, and until it has turned into the most expanding
@@ -182,27 +184,95 @@ pub fn steady_state<R: OneCoordinate + ?Sized>(
     c_pto: f64,
     opts: &RegimeOptions,
 ) -> Result<SteadyState, StudyError> {
-    let ([t0, t1], cfg) = steady_run(model, excitation, c_pto, opts);
-    let mut windows = WindowAnalyzer::for_excitation(excitation, vec![t0, t1], |_| c_pto);
-    let mut strobe = StroboscopicSampler::from_excitation(excitation, t0, t1);
-    let mut start_state = opts.y0;
-    model.run_coordinate(excitation, &cfg, &mut |step: &Step<'_>| {
-        if step.t_old <= t0 && t0 <= step.t_new {
-            start_state = step.dense(t0);
+    let (window, cfg) = steady_run(model, excitation, c_pto, opts);
+    let mut analysis = SteadyAnalysis::new(excitation, c_pto, window, opts.y0);
+    model.run_coordinate(excitation, &cfg, &mut analysis)?;
+    analysis.finish()
+}
+
+/// The steady states of `cases` (c_PTO and settings, the initial state among them) under
+/// one `excitation` on one thread: in one batch of lockstep lanes where the Taylor method
+/// runs them and there are three or four (each the same to the last bit as
+/// [`steady_state`]), one at a time otherwise.
+pub fn steady_group<R: OneCoordinate + ?Sized>(
+    model: &R,
+    excitation: &Harmonic,
+    cases: &[(f64, RegimeOptions)],
+) -> Result<Vec<SteadyState>, StudyError> {
+    let runs: Vec<([f64; 2], RunConfig)> = cases
+        .iter()
+        .map(|(c, o)| steady_run(model, excitation, *c, o))
+        .collect();
+    let taylor = runs
+        .iter()
+        .all(|(_, cfg)| matches!(cfg.integrator, Integrator::Taylor(_)));
+    match model.equation() {
+        Some(m) if taylor && super::batch_fits(cases.len()) => {
+            let mut analyses: Vec<SteadyAnalysis<'_>> = cases
+                .iter()
+                .zip(&runs)
+                .map(|((c, o), (w, _))| SteadyAnalysis::new(excitation, *c, *w, o.y0))
+                .collect();
+            let batch: Vec<(&Harmonic, RunConfig)> =
+                runs.iter().map(|(_, cfg)| (excitation, *cfg)).collect();
+            for outcome in run_batch(m, &batch, &mut analyses)? {
+                outcome?;
+            }
+            analyses.into_iter().map(SteadyAnalysis::finish).collect()
         }
-        let _ = strobe.observe(step);
-        windows.observe(step)
-    })?;
-    let summary = windows
-        .finish()
-        .pop()
-        .ok_or(StudyError::NoWindow { t0, t1 })?;
-    Ok(SteadyState {
-        summary,
-        strobe: strobe.eps_dot_m(),
-        start_state,
-        window: [t0, t1],
-    })
+        _ => cases
+            .iter()
+            .map(|(c, o)| steady_state(model, excitation, *c, o))
+            .collect(),
+    }
+}
+
+/// What a steady-state run is watched for: the window's classification, ε̇_m at its pitch
+/// maxima and the state at its start.
+struct SteadyAnalysis<'e> {
+    window: [f64; 2],
+    windows: WindowAnalyzer<TimeFn<'static>, TimeFn<'e>>,
+    strobe: StroboscopicSampler,
+    start_state: State,
+}
+
+impl<'e> SteadyAnalysis<'e> {
+    fn new(excitation: &'e Harmonic, c_pto: f64, window: [f64; 2], y0: State) -> Self {
+        let [t0, t1] = window;
+        let c: TimeFn<'static> = Box::new(move |_| c_pto);
+        SteadyAnalysis {
+            window,
+            windows: WindowAnalyzer::for_excitation(excitation, vec![t0, t1], c),
+            strobe: StroboscopicSampler::from_excitation(excitation, t0, t1),
+            start_state: y0,
+        }
+    }
+
+    fn finish(self) -> Result<SteadyState, StudyError> {
+        let [t0, t1] = self.window;
+        let summary = self
+            .windows
+            .finish()
+            .pop()
+            .ok_or(StudyError::NoWindow { t0, t1 })?;
+        Ok(SteadyState {
+            summary,
+            strobe: self.strobe.eps_dot_m(),
+            start_state: self.start_state,
+            window: self.window,
+        })
+    }
+}
+
+impl Observer for SteadyAnalysis<'_> {
+    fn observe(&mut self, step: &Step<'_>) -> ControlFlow<()> {
+        let t0 = self.window[0];
+        if step.t_old <= t0 && t0 <= step.t_new {
+            self.start_state = step.dense(t0);
+        }
+        let _ = self.strobe.observe(step);
+        self.windows.observe(step)
+    }
 }
 
 /// The largest Lyapunov exponent from a steady state's window start, when the model is one

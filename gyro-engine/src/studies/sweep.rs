@@ -2,7 +2,7 @@
 //! and the paper's way (§4.3, Figs. 12–13), one long run with c_PTO varying slowly and
 //! linearly in time, the mean power taken as the moving average over 24 forcing periods.
 
-use super::regime::{RegimeOptions, RegimeReport, regime};
+use super::regime::{RegimeOptions, RegimeReport, lyapunov_at, regime};
 use super::{Progress, StudyError, TimeFn};
 use crate::analysis::{
     MeanPowerPoint, MovingMeanPower, WindowAnalyzer, WindowSummary, boundaries_by_cycles,
@@ -35,9 +35,31 @@ pub fn sweep_fixed<R: OneCoordinate + ?Sized>(
     opts: &RegimeOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<RegimeReport>, StudyError> {
-    super::par_cases(c_values, progress, |&c| {
-        regime(model, jacobian, excitation, c, opts)
-    })
+    // The steady states in batches of lockstep lanes where the Taylor method runs them
+    // (each the same to the last bit as alone), then each one's Lyapunov exponent.
+    let batched = model.equation().is_some()
+        && c_values.first().is_some_and(|&c| {
+            let cfg = super::regime::steady_run(model, excitation, c, opts).1;
+            matches!(cfg.integrator, crate::simulate::Integrator::Taylor(_))
+        });
+    super::par_batched(
+        c_values,
+        progress,
+        batched,
+        |&c| regime(model, jacobian, excitation, c, opts),
+        |group| {
+            let cases: Vec<(f64, RegimeOptions)> = group.iter().map(|&c| (c, *opts)).collect();
+            let steady = super::regime::steady_group(model, excitation, &cases)?;
+            steady
+                .iter()
+                .zip(group)
+                .map(|(s, &c)| {
+                    let lyapunov = lyapunov_at(model, jacobian, excitation, c, opts, s)?;
+                    Ok(s.report(excitation, c, lyapunov))
+                })
+                .collect()
+        },
+    )
 }
 
 /// The point of largest mean power (the first of equals).

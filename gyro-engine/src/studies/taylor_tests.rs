@@ -256,3 +256,51 @@ fn power_map_in_batches_equals_one_case_at_a_time() {
         assert!(*b == alone, "the batched ramp differs");
     }
 }
+
+/// `sweep-pto`'s fixed values and the attractor census run their steady states in
+/// batches too: five dampings (one batch of four, one alone) equal `regime` at each, and
+/// a census of five initial states equals each state's `converged_steady_state`, to the
+/// last bit (the Lyapunov exponents and orbits are each case's own DOP853 runs).
+#[test]
+fn sweep_and_census_in_batches_equal_one_case_at_a_time() {
+    use super::attractors::{census, census_from, converged_steady_state};
+    use super::sweep::sweep_fixed;
+    use crate::equations::Jacobian;
+    let model = full();
+    let jac = Jacobian::new(&Spec::default_spec(), "default").unwrap();
+    let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 5.0).unwrap();
+    let opts = RegimeOptions {
+        transient_periods: 20,
+        lyapunov_periods: 12,
+        ..RegimeOptions::default()
+    };
+    let cs = [0.0, 2000.0, 4000.0, 6000.0, 8000.0];
+    let swept = sweep_fixed(&model, Some(&jac), &waves, &cs, &opts, &()).unwrap();
+    for (r, &c) in swept.iter().zip(&cs) {
+        let alone = regime(&model, Some(&jac), &waves, c, &opts).unwrap();
+        assert!(*r == alone, "c_PTO {c}: {r:?} vs {alone:?}");
+    }
+    let states = [
+        [0.0, 0.0],
+        [1.0, -0.5],
+        [-2.0, 1.5],
+        [3.0, 2.0],
+        [0.5, -2.5],
+    ];
+    let c = census(&model, Some(&jac), &waves, 4000.0, &states, &opts, &()).unwrap();
+    let members: usize = c.attractors.iter().map(|a| a.samples).sum();
+    assert_eq!(members, states.len());
+    let alone: Vec<_> = states
+        .iter()
+        .map(|&y0| {
+            let o = RegimeOptions { y0, ..opts };
+            converged_steady_state(&model, Some(&jac), &waves, 4000.0, &o).unwrap()
+        })
+        .collect();
+    let from_alone =
+        census_from(&model, Some(&jac), &waves, 4000.0, &states, &opts, alone).unwrap();
+    assert!(
+        c == from_alone,
+        "the batched census differs: {c:?} vs {from_alone:?}"
+    );
+}
