@@ -309,14 +309,20 @@ pub struct TreeArgs {
 impl TreeArgs {
     /// The first of these flags given, if any (they mean nothing on a one-gimbal spec).
     pub fn given(&self) -> Option<&'static str> {
-        [
+        first_given([
             ("--coordinate", self.coordinate.is_some()),
             ("--q0", !self.q0.is_empty()),
             ("--wave-moment", !self.wave_moment.is_empty()),
-        ]
+        ])
+    }
+}
+
+/// The first flag of `flags` (each with whether it was given, in the order a refusal
+/// names them) that was given, if any.
+pub fn first_given<const K: usize>(flags: [(&'static str, bool); K]) -> Option<&'static str> {
+    flags
         .into_iter()
         .find_map(|(flag, given)| given.then_some(flag))
-    }
 }
 
 /// One harmonic case: the amplitudes and the period (shared by `simulate` and the studies).
@@ -832,7 +838,7 @@ impl WaveArgs {
         };
         let kind = self.waves.as_deref().unwrap_or("regular");
         if kind == "regular" {
-            if let Some((flag, _)) = self.jonswap_flags().into_iter().find(|(_, g)| *g) {
+            if let Some(flag) = first_given(self.jonswap_flags()) {
                 return Err(CliError::Usage(format!(
                     "{flag}: expected with --waves jonswap only, found --waves {kind}"
                 )));

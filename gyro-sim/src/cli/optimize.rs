@@ -18,7 +18,7 @@ use gyro_engine::studies::{
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{HarmonicArgs, Num, SpecArgs, damping, num};
+use super::args::{HarmonicArgs, Num, SpecArgs, damping, first_given, num};
 use super::budget;
 use super::pto_law::PtoLawArgs;
 use super::sea::SeaCase;
@@ -242,22 +242,20 @@ pub(super) fn parse_vary(text: &str) -> Result<(Bound, Option<f64>), CliError> {
 /// The objective of the flags: `margin` needs its δ, the full model and no k_pto;
 /// `basin-weighted` no k_pto; each one's flags only with it.
 fn objective(args: &OptimizeArgs, bounds: &[Bound]) -> Result<Objective, CliError> {
-    if args.objective != ObjectiveArg::BasinWeighted {
-        for (flag, given) in [
+    if args.objective != ObjectiveArg::BasinWeighted
+        && let Some(flag) = first_given([
             ("--basin-samples", args.basin_samples.is_some()),
             ("--basin-seed", args.basin_seed.is_some()),
-        ] {
-            if given {
-                return Err(CliError::flag(
-                    flag,
-                    "--objective basin-weighted",
-                    &format!("--objective {}", objective_name(args.objective)),
-                ));
-            }
-        }
+        ])
+    {
+        return Err(CliError::flag(
+            flag,
+            "--objective basin-weighted",
+            &format!("--objective {}", objective_name(args.objective)),
+        ));
     }
     if args.objective != ObjectiveArg::Seeds
-        && let Some((flag, _)) = seeds_flags(args).into_iter().find(|f| f.1)
+        && let Some(flag) = first_given(seeds_flags(args))
     {
         return Err(CliError::flag(
             flag,
@@ -593,7 +591,7 @@ pub(super) fn search_start(
 /// The hull-only wave flags (`--waves` … `--components`) given on a spec without BEM
 /// data: exit 2 naming the first.
 fn refuse_hull_flags(args: &OptimizeArgs, origin: &str) -> Result<(), CliError> {
-    let given = [
+    let given = first_given([
         ("--waves", args.hull_waves.is_some()),
         ("--wave-height", args.wave_height.is_some()),
         ("--heading", args.heading.is_some()),
@@ -601,11 +599,9 @@ fn refuse_hull_flags(args: &OptimizeArgs, origin: &str) -> Result<(), CliError> 
         ("--spreading", args.spreading.is_some()),
         ("--seed", args.seed.is_some()),
         ("--components", args.components.is_some()),
-    ]
-    .into_iter()
-    .find(|f| f.1);
+    ]);
     match given {
-        Some((flag, _)) => Err(CliError::Usage(format!(
+        Some(flag) => Err(CliError::Usage(format!(
             "{flag}: expected a hull with BEM data ([platform.hull.hydro]), found {origin}, \
              whose platform motion is prescribed (--roll-deg, --pitch-deg, --yaw-deg, --period)"
         ))),

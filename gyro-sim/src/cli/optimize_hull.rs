@@ -17,7 +17,7 @@ use gyro_plot::studies::Labels;
 use serde::Serialize;
 
 use super::CliError;
-use super::args::{Num, ReadSpec, TreeArgs, WaveArgs};
+use super::args::{Num, ReadSpec, TreeArgs, WaveArgs, first_given};
 use super::budget;
 use super::optimize::{
     ObjectiveArg, OptimizeArgs, robustness_lines, search_flags, search_start, seed_records,
@@ -118,19 +118,17 @@ fn refuse_prescribed(
             )));
         }
     }
-    for (flag, given) in [
+    if let Some(flag) = first_given([
         ("--margin-delta", args.margin_delta.is_some()),
         ("--basin-samples", args.basin_samples.is_some()),
         ("--basin-seed", args.basin_seed.is_some()),
         ("--c-pto", args.c_pto.is_some()),
-    ] {
-        if given {
-            return Err(refused(
-                flag,
-                origin,
-                "the objective is mean-power or seeds, over --vary c_pto",
-            ));
-        }
+    ]) {
+        return Err(refused(
+            flag,
+            origin,
+            "the objective is mean-power or seeds, over --vary c_pto",
+        ));
     }
     let mut parameters = args.pto_law.clone();
     parameters.pto_law = None;
@@ -218,16 +216,14 @@ fn seas(
                  spectra of hs and tp), found {kind}"
             )));
         }
-        for (flag, given) in [
+        if let Some(flag) = first_given([
             ("--hs", args.hs.is_some()),
             ("--tp", args.tp.is_some()),
             ("--wave-height", args.wave_height.is_some()),
-        ] {
-            if given {
-                return Err(CliError::Usage(format!(
-                    "{flag}: expected nothing with --sea (its cases give H_s and T_p), found a value"
-                )));
-            }
+        ]) {
+            return Err(CliError::Usage(format!(
+                "{flag}: expected nothing with --sea (its cases give H_s and T_p), found a value"
+            )));
         }
         no_period("--sea (its cases give T_p)")?;
         let cases = read_hull(path, band)?;
@@ -266,18 +262,16 @@ fn seas(
             .collect::<Result<_, _>>()?;
         return Ok((seas, Seas::Records { seeds, kappa }));
     }
-    for (flag, given) in [
+    if let Some(flag) = first_given([
         ("--seeds", args.seeds.is_some()),
         ("--first-seed", args.first_seed.is_some()),
         ("--kappa", args.kappa.is_some()),
-    ] {
-        if given {
-            return Err(CliError::flag(
-                flag,
-                "--objective seeds",
-                "--objective mean-power",
-            ));
-        }
+    ]) {
+        return Err(CliError::flag(
+            flag,
+            "--objective seeds",
+            "--objective mean-power",
+        ));
     }
     if jonswap {
         no_period("--waves jonswap (its peak period is --tp)")?;
