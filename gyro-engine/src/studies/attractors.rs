@@ -39,7 +39,7 @@ use crate::integrate::Options;
 use crate::model::EquationOfMotion;
 use crate::periodic::{Complex, Shooting, flow, shoot};
 use crate::pto::PtoLaw;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 
 /// Settings of a census.
@@ -196,13 +196,7 @@ pub fn census<R: OneCoordinate + ?Sized>(
     progress.begin(states.len() as u64);
     // The steady states in batches of lockstep lanes where the Taylor method runs them
     // (each the same to the last bit as alone), then each one's orbit.
-    let batched = model.equation().is_some()
-        && matches!(
-            super::regime::steady_run(model, excitation, c_pto, regime)
-                .1
-                .integrator,
-            Integrator::Taylor(_)
-        );
+    let batched = super::taylor(&super::regime::steady_run(model, excitation, c_pto, regime).1);
     let outcomes = super::par_batched(
         states,
         progress,

@@ -13,7 +13,7 @@ use crate::integrate::{Observer, Step};
 use crate::model::EquationOfMotion;
 use crate::pto::PtoLaw;
 use crate::simulate::batch::run_batch;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::Serialize;
 use std::ops::ControlFlow;
 
@@ -208,60 +208,41 @@ pub fn chirp_response<R: OneCoordinate + ?Sized>(
     direction: Direction,
     opts: &ChirpMapOptions,
 ) -> Result<ChirpResponse, StudyError> {
-    let (chirp, cfg) = chirp_case(model.equation(), amplitude_deg, direction, opts)?;
-    let mut analysis = Analysis::new(&chirp, opts);
-    model.run_coordinate(&chirp, &cfg, &mut analysis)?;
-    Ok(analysis.finish(amplitude_deg, direction))
+    Ok(chirp_group(model, &[(amplitude_deg, direction)], opts)?.remove(0))
 }
 
-/// The responses to `cases` run in lockstep by the Taylor method (at most
-/// [`LANES`](crate::series::LANES); `simulate::batch`): each equals its
-/// [`chirp_response`] to the last bit.
-fn chirp_batch(
-    model: &(dyn EquationOfMotion + Sync),
+/// The responses to `cases` (amplitude in degrees, direction) on one thread: in one
+/// batch of lockstep lanes where the Taylor method runs them and there are three or four
+/// (`simulate::batch`: each the same to the last bit as alone), one at a time otherwise.
+pub fn chirp_group<R: OneCoordinate + ?Sized>(
+    model: &R,
     cases: &[(f64, Direction)],
     opts: &ChirpMapOptions,
 ) -> Result<Vec<ChirpResponse>, StudyError> {
     let runs = cases
         .iter()
-        .map(|&(a, d)| chirp_case(Some(model), a, d, opts))
+        .map(|&(a, d)| chirp_case(model.equation(), a, d, opts))
         .collect::<Result<Vec<_>, _>>()?;
     let mut analyses: Vec<Analysis<'_>> =
         runs.iter().map(|(c, _)| Analysis::new(c, opts)).collect();
-    let batch: Vec<(&Chirp, RunConfig)> = runs.iter().map(|(c, cfg)| (c, *cfg)).collect();
-    for outcome in run_batch(model, &batch, &mut analyses)? {
-        outcome?;
+    match super::lockstep(model.equation(), runs.iter().map(|r| &r.1)) {
+        Some(m) => {
+            let batch: Vec<(&Chirp, RunConfig)> = runs.iter().map(|(c, cfg)| (c, *cfg)).collect();
+            for outcome in run_batch(m, &batch, &mut analyses)? {
+                outcome?;
+            }
+        }
+        None => {
+            for ((chirp, cfg), analysis) in runs.iter().zip(&mut analyses) {
+                model.run_coordinate(chirp, cfg, analysis)?;
+            }
+        }
     }
     Ok(analyses
         .into_iter()
         .zip(cases)
         .map(|(an, &(a, d))| an.finish(a, d))
         .collect())
-}
-
-/// The responses to `cases` (amplitude in degrees, direction) on one thread: in one
-/// batch of lockstep lanes where the Taylor method runs them and there are three or four
-/// (each the same to the last bit as [`chirp_response`]), one at a time otherwise.
-pub fn chirp_group<R: OneCoordinate + ?Sized>(
-    model: &R,
-    cases: &[(f64, Direction)],
-    opts: &ChirpMapOptions,
-) -> Result<Vec<ChirpResponse>, StudyError> {
-    match (model.equation(), cases) {
-        (Some(m), [(a, d), ..]) if super::batch_fits(cases.len()) => {
-            if matches!(
-                chirp_case(Some(m), *a, *d, opts)?.1.integrator,
-                Integrator::Taylor(_)
-            ) {
-                return chirp_batch(m, cases, opts);
-            }
-        }
-        _ => {}
-    }
-    cases
-        .iter()
-        .map(|&(a, d)| chirp_response(model, a, d, opts))
-        .collect()
 }
 
 /// Responses for every amplitude and direction, in parallel, in input order
@@ -276,19 +257,15 @@ pub fn chirp_map<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Vec<ChirpResponse>, StudyError> {
     let cases = super::grid(amplitudes_deg, directions);
-    let batched = match (model.equation(), cases.first()) {
-        (Some(m), Some(&(a, d))) => matches!(
-            chirp_case(Some(m), a, d, opts)?.1.integrator,
-            Integrator::Taylor(_)
-        )
-        .then_some(m),
-        _ => None,
+    let batched = match cases.first() {
+        Some(&(a, d)) => super::taylor(&chirp_case(model.equation(), a, d, opts)?.1),
+        None => false,
     };
     super::par_batched(
         &cases,
         progress,
-        batched.is_some(),
+        batched,
         |&(a, d)| chirp_response(model, a, d, opts),
-        |group| chirp_batch(batched.expect("batched"), group, opts),
+        |group| chirp_group(model, group, opts),
     )
 }

@@ -163,6 +163,23 @@ pub(crate) fn batch_fits(n: usize) -> bool {
     (3..=crate::series::LANES).contains(&n)
 }
 
+/// Whether a case's run takes the Taylor method (and so may join a batch).
+pub(crate) fn taylor(cfg: &crate::simulate::RunConfig) -> bool {
+    matches!(cfg.integrator, crate::simulate::Integrator::Taylor(_))
+}
+
+/// The model's one-coordinate equation when the runs `cfgs` can go in one batch of
+/// lockstep lanes: there is such an equation, the runs fill a batch ([`batch_fits`])
+/// and each takes the Taylor method.
+pub(crate) fn lockstep<'m, 'c>(
+    equation: Option<&'m (dyn crate::model::EquationOfMotion + Sync)>,
+    cfgs: impl ExactSizeIterator<Item = &'c crate::simulate::RunConfig>,
+) -> Option<&'m (dyn crate::model::EquationOfMotion + Sync)> {
+    let mut cfgs = cfgs;
+    let fits = batch_fits(cfgs.len());
+    equation.filter(|_| fits && cfgs.all(taylor))
+}
+
 /// A function of time (c_PTO, the forcing period) boxed for a window analyser.
 pub(crate) type TimeFn<'a> = Box<dyn Fn(f64) -> f64 + 'a>;
 

@@ -4,11 +4,10 @@
 //! hull in regular waves of each height ([`hull_power_map`]).
 
 use super::regime::RegimeOptions;
-use super::sweep::{Ramp, RampSweep, ramp_batch, ramp_sweep};
+use super::sweep::{Ramp, RampSweep, ramp_group, ramp_sweep};
 use super::{Progress, StudyError, SweepOptimum};
 use crate::excitation::Harmonic;
-use crate::model::EquationOfMotion;
-use crate::simulate::{Integrator, OneCoordinate};
+use crate::simulate::OneCoordinate;
 use serde::{Deserialize, Serialize};
 
 /// Settings of the power map.
@@ -105,31 +104,22 @@ pub fn power_point<R: OneCoordinate + ?Sized>(
     amplitude_deg: f64,
     opts: &PowerMapOptions,
 ) -> Result<PowerPoint, StudyError> {
-    let exc = Harmonic::from_degrees([0.0, amplitude_deg, 0.0], period)?;
-    Ok(pitch_point(
-        period,
-        amplitude_deg,
-        ramp_optimum(model, &exc, opts)?,
-    ))
+    Ok(power_group(model, &[(period, amplitude_deg)], opts)?.remove(0))
 }
 
-/// The ramp optima of `cases` (period, amplitude) in lockstep by the Taylor method, each
-/// equal to its [`power_point`] to the last bit.
-fn power_batch(
-    model: &(dyn EquationOfMotion + Sync),
+/// The ramp optima of `cases` (period, amplitude) on one thread, in one batch of lockstep
+/// lanes where the Taylor method runs them ([`ramp_group`]).
+fn power_group<R: OneCoordinate + ?Sized>(
+    model: &R,
     cases: &[(f64, f64)],
     opts: &PowerMapOptions,
 ) -> Result<Vec<PowerPoint>, StudyError> {
-    let ropts = ramp_options(opts);
     let excitations = cases
         .iter()
         .map(|&(p, a)| Harmonic::from_degrees([0.0, a, 0.0], p))
         .collect::<Result<Vec<_>, _>>()?;
-    let ramps: Vec<Ramp<'_>> = excitations
-        .iter()
-        .map(|e| Ramp::new(Some(model), e, 0.0, opts.c_max, opts.ramp_periods, &ropts))
-        .collect();
-    let sweeps = ramp_batch(model, &ramps)?;
+    let (c_max, n) = (opts.c_max, opts.ramp_periods);
+    let sweeps = ramp_group(model, &excitations, 0.0, c_max, n, &ramp_options(opts))?;
     Ok(cases
         .iter()
         .zip(sweeps)
@@ -148,27 +138,21 @@ pub fn power_map<R: OneCoordinate + ?Sized>(
     progress: &dyn Progress,
 ) -> Result<Vec<PowerPoint>, StudyError> {
     let cases = super::grid(periods, amplitudes_deg);
-    let batched = match (model.equation(), cases.first()) {
-        (Some(m), Some(&(p, a))) => {
+    let batched = match cases.first() {
+        Some(&(p, a)) => {
             let exc = Harmonic::from_degrees([0.0, a, 0.0], p)?;
-            let ramp = Ramp::new(
-                Some(m),
-                &exc,
-                0.0,
-                opts.c_max,
-                opts.ramp_periods,
-                &ramp_options(opts),
-            );
-            matches!(ramp.cfg.integrator, Integrator::Taylor(_)).then_some(m)
+            let (c_max, n) = (opts.c_max, opts.ramp_periods);
+            let ramp = Ramp::new(model.equation(), &exc, 0.0, c_max, n, &ramp_options(opts));
+            super::taylor(&ramp.cfg)
         }
-        _ => None,
+        None => false,
     };
     super::par_batched(
         &cases,
         progress,
-        batched.is_some(),
+        batched,
         |&(p, a)| power_point(model, p, a, opts),
-        |group| power_batch(batched.expect("batched"), group, opts),
+        |group| power_group(model, group, opts),
     )
 }
 

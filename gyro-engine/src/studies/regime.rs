@@ -16,7 +16,7 @@ use crate::excitation::{Excitation, Harmonic};
 use crate::integrate::{Observer, State, Step};
 use crate::pto::PtoLaw;
 use crate::simulate::batch::run_batch;
-use crate::simulate::{Integrator, OneCoordinate, RunConfig, study_integrator};
+use crate::simulate::{OneCoordinate, RunConfig, study_integrator};
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
 
@@ -184,16 +184,13 @@ pub fn steady_state<R: OneCoordinate + ?Sized>(
     c_pto: f64,
     opts: &RegimeOptions,
 ) -> Result<SteadyState, StudyError> {
-    let (window, cfg) = steady_run(model, excitation, c_pto, opts);
-    let mut analysis = SteadyAnalysis::new(excitation, c_pto, window, opts.y0);
-    model.run_coordinate(excitation, &cfg, &mut analysis)?;
-    analysis.finish()
+    Ok(steady_group(model, excitation, &[(c_pto, *opts)])?.remove(0))
 }
 
 /// The steady states of `cases` (c_PTO and settings, the initial state among them) under
 /// one `excitation` on one thread: in one batch of lockstep lanes where the Taylor method
-/// runs them and there are three or four (each the same to the last bit as
-/// [`steady_state`]), one at a time otherwise.
+/// runs them and there are three or four (`simulate::batch`: each the same to the last
+/// bit as alone), one at a time otherwise.
 pub fn steady_group<R: OneCoordinate + ?Sized>(
     model: &R,
     excitation: &Harmonic,
@@ -203,28 +200,26 @@ pub fn steady_group<R: OneCoordinate + ?Sized>(
         .iter()
         .map(|(c, o)| steady_run(model, excitation, *c, o))
         .collect();
-    let taylor = runs
+    let mut analyses: Vec<SteadyAnalysis<'_>> = cases
         .iter()
-        .all(|(_, cfg)| matches!(cfg.integrator, Integrator::Taylor(_)));
-    match model.equation() {
-        Some(m) if taylor && super::batch_fits(cases.len()) => {
-            let mut analyses: Vec<SteadyAnalysis<'_>> = cases
-                .iter()
-                .zip(&runs)
-                .map(|((c, o), (w, _))| SteadyAnalysis::new(excitation, *c, *w, o.y0))
-                .collect();
+        .zip(&runs)
+        .map(|((c, o), (w, _))| SteadyAnalysis::new(excitation, *c, *w, o.y0))
+        .collect();
+    match super::lockstep(model.equation(), runs.iter().map(|r| &r.1)) {
+        Some(m) => {
             let batch: Vec<(&Harmonic, RunConfig)> =
                 runs.iter().map(|(_, cfg)| (excitation, *cfg)).collect();
             for outcome in run_batch(m, &batch, &mut analyses)? {
                 outcome?;
             }
-            analyses.into_iter().map(SteadyAnalysis::finish).collect()
         }
-        _ => cases
-            .iter()
-            .map(|(c, o)| steady_state(model, excitation, *c, o))
-            .collect(),
+        None => {
+            for ((_, cfg), analysis) in runs.iter().zip(&mut analyses) {
+                model.run_coordinate(excitation, cfg, analysis)?;
+            }
+        }
     }
+    analyses.into_iter().map(SteadyAnalysis::finish).collect()
 }
 
 /// What a steady-state run is watched for: the window's classification, ε̇_m at its pitch

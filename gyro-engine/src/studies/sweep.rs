@@ -37,11 +37,9 @@ pub fn sweep_fixed<R: OneCoordinate + ?Sized>(
 ) -> Result<Vec<RegimeReport>, StudyError> {
     // The steady states in batches of lockstep lanes where the Taylor method runs them
     // (each the same to the last bit as alone), then each one's Lyapunov exponent.
-    let batched = model.equation().is_some()
-        && c_values.first().is_some_and(|&c| {
-            let cfg = super::regime::steady_run(model, excitation, c, opts).1;
-            matches!(cfg.integrator, crate::simulate::Integrator::Taylor(_))
-        });
+    let batched = c_values
+        .first()
+        .is_some_and(|&c| super::taylor(&super::regime::steady_run(model, excitation, c, opts).1));
     super::par_batched(
         c_values,
         progress,
@@ -115,10 +113,8 @@ pub fn ramp_sweep<R: OneCoordinate + ?Sized>(
     ramp_periods: usize,
     opts: &RegimeOptions,
 ) -> Result<RampSweep, StudyError> {
-    let ramp = Ramp::new(model.equation(), excitation, c0, c1, ramp_periods, opts);
-    let mut analysis = RampAnalysis::new(&ramp);
-    model.run_coordinate(excitation, &ramp.cfg, &mut analysis)?;
-    Ok(analysis.finish())
+    let one = std::slice::from_ref(excitation);
+    Ok(ramp_group(model, one, c0, c1, ramp_periods, opts)?.remove(0))
 }
 
 /// The ramps `c0 → c1` over `ramp_periods` periods of each of `excitations`, on one
@@ -133,25 +129,26 @@ pub fn ramp_group<R: OneCoordinate + ?Sized>(
     ramp_periods: usize,
     opts: &RegimeOptions,
 ) -> Result<Vec<RampSweep>, StudyError> {
-    if let Some(m) = model
-        .equation()
-        .filter(|_| super::batch_fits(excitations.len()))
-    {
-        let ramps: Vec<Ramp<'_>> = excitations
-            .iter()
-            .map(|e| Ramp::new(Some(m), e, c0, c1, ramp_periods, opts))
-            .collect();
-        if ramps
-            .iter()
-            .all(|r| matches!(r.cfg.integrator, crate::simulate::Integrator::Taylor(_)))
-        {
-            return ramp_batch(m, &ramps);
+    let ramps: Vec<Ramp<'_>> = excitations
+        .iter()
+        .map(|e| Ramp::new(model.equation(), e, c0, c1, ramp_periods, opts))
+        .collect();
+    let mut analyses: Vec<RampAnalysis<'_>> = ramps.iter().map(RampAnalysis::new).collect();
+    match super::lockstep(model.equation(), ramps.iter().map(|r| &r.cfg)) {
+        Some(m) => {
+            let cases: Vec<(&Harmonic, RunConfig)> =
+                ramps.iter().map(|r| (r.excitation, r.cfg)).collect();
+            for outcome in run_batch(m, &cases, &mut analyses)? {
+                outcome?;
+            }
+        }
+        None => {
+            for (ramp, analysis) in ramps.iter().zip(&mut analyses) {
+                model.run_coordinate(ramp.excitation, &ramp.cfg, analysis)?;
+            }
         }
     }
-    excitations
-        .iter()
-        .map(|e| ramp_sweep(model, e, c0, c1, ramp_periods, opts))
-        .collect()
+    Ok(analyses.into_iter().map(RampAnalysis::finish).collect())
 }
 
 /// One ramp run: its excitation, law and configuration.
@@ -246,18 +243,4 @@ impl Observer for RampAnalysis<'_> {
         self.meter.observe(step, |t| law.c_pto(t));
         self.windows.observe(step)
     }
-}
-
-/// The ramps of `ramps` run in lockstep by the Taylor method (`simulate::batch`), each
-/// equal to its [`ramp_sweep`] to the last bit.
-pub(crate) fn ramp_batch(
-    model: &(dyn EquationOfMotion + Sync),
-    ramps: &[Ramp<'_>],
-) -> Result<Vec<RampSweep>, StudyError> {
-    let mut analyses: Vec<RampAnalysis<'_>> = ramps.iter().map(RampAnalysis::new).collect();
-    let cases: Vec<(&Harmonic, RunConfig)> = ramps.iter().map(|r| (r.excitation, r.cfg)).collect();
-    for outcome in run_batch(model, &cases, &mut analyses)? {
-        outcome?;
-    }
-    Ok(analyses.into_iter().map(RampAnalysis::finish).collect())
 }

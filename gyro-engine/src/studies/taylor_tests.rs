@@ -245,11 +245,7 @@ fn power_map_in_batches_equals_one_case_at_a_time() {
         .chain(&[12.0])
         .map(|&a| Harmonic::from_degrees([0.0, a, 0.0], 5.0).unwrap())
         .collect();
-    let ramps: Vec<super::sweep::Ramp<'_>> = waves
-        .iter()
-        .map(|w| super::sweep::Ramp::new(Some(&model), w, 0.0, 2e4, 80, &ropts))
-        .collect();
-    let batched = super::sweep::ramp_batch(&model, &ramps).unwrap();
+    let batched = super::ramp_group(&model, &waves, 0.0, 2e4, 80, &ropts).unwrap();
     for (w, b) in waves.iter().zip(&batched) {
         let alone = ramp_sweep(&model, w, 0.0, 2e4, 80, &ropts).unwrap();
         assert!(alone.points.len() > 10);

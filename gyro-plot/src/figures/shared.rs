@@ -100,6 +100,17 @@ enum Job {
     Fixed(f64),
 }
 
+impl Job {
+    /// How many cases the task holds (its ticks on the progress bar).
+    fn cases(&self) -> usize {
+        match self {
+            Job::Chirps(c) => c.len(),
+            Job::Ramps(c) => c.len(),
+            Job::Fixed(_) => 1,
+        }
+    }
+}
+
 /// A task done.
 enum Done {
     Chirps(Vec<ChirpResponse>),
@@ -179,15 +190,6 @@ impl JobContext<'_> {
             }
         }
     }
-
-    /// How many cases a task holds (its ticks on the progress bar).
-    fn cases(job: &Job) -> usize {
-        match job {
-            Job::Chirps(c) => c.len(),
-            Job::Ramps(c) => c.len(),
-            Job::Fixed(_) => 1,
-        }
-    }
 }
 
 /// The chirps, the ramp grid and the T = 5 s sweep, all cases in one parallel pass.
@@ -213,7 +215,7 @@ pub(super) fn compute(
         .with_max_len(1)
         .map(|job| {
             let r = context.run(job);
-            for _ in 0..JobContext::cases(job) {
+            for _ in 0..job.cases() {
                 progress.tick();
             }
             r.map_err(study_failed(0))
