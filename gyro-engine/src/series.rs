@@ -13,6 +13,7 @@ use crate::excitation::Excitation;
 use crate::integrate::NoSeries;
 use crate::model::EquationOfMotion;
 use crate::model::PlatformMotion;
+use crate::pto::series::{LawSeries, TorqueSeries};
 use crate::pto::{Pto, PtoLaw};
 
 /// The highest order a series holds.
@@ -151,6 +152,9 @@ pub struct SeriesModel {
     pub eps_ddot_order_pitch: fn(&mut [Coefficients], usize) -> f64,
     /// The pitch-only program for a batch.
     pub eps_ddot_order_pitch_lanes: fn(&mut [Series<Lanes>], usize) -> Lanes,
+    /// `1/M`, the inverse of the generalized mass about the gimbal axis (constant for a
+    /// one-coordinate structure): a PTO torque τ beyond the damper's adds `τ/M` to ε̈.
+    pub inverse_mass: f64,
 }
 
 /// The input slots the pitch-only program does not read: roll and yaw, their rates and
@@ -211,6 +215,8 @@ pub struct Workspace {
     pub motion: MotionSeries,
     /// c_PTO's series.
     pub c_pto: Coefficients,
+    /// The PTO law's torque beyond the damper's, built along the step.
+    pub torque: TorqueSeries,
 }
 
 impl Default for Workspace {
@@ -226,6 +232,7 @@ impl Workspace {
             slots: Vec::new(),
             motion: MotionSeries::default(),
             c_pto: [0.0; MAX_ORDER + 1],
+            torque: TorqueSeries::new(LawSeries::Damper),
         }
     }
 }
@@ -258,7 +265,25 @@ pub fn one_coordinate(
         c[ACCEL + axis][..=order].copy_from_slice(&ws.motion.accel[axis][..=order]);
     }
     c[C_PTO][..=order].copy_from_slice(&ws.c_pto[..=order]);
-    close_the_loop(program, c, *y, order, out);
+    match ws.torque.law() {
+        LawSeries::Held => held(y, order, out),
+        law if law.adds_torque() => {
+            let inverse_mass = model.inverse_mass;
+            let torque = &mut ws.torque;
+            close_the_loop(program, c, *y, order, out, |c: &[Coefficients], k| {
+                Some(torque.order(&c[EPS], &c[EPS_DOT], k) * inverse_mass)
+            });
+        }
+        _ => close_the_loop(program, c, *y, order, out, |_, _| None),
+    }
+}
+
+/// The series of a held precession (latched: ε̈ ≡ 0): `ε(τ) = ε + ε̇ τ`.
+fn held(y: &[f64; 2], order: usize, out: &mut [[f64; 2]]) {
+    out[0] = *y;
+    for (k, o) in out[1..=order].iter_mut().enumerate() {
+        *o = if k == 0 { [y[1], 0.0] } else { [0.0; 2] };
+    }
 }
 
 /// [`one_coordinate`] for a batch of [`LANES`] cases in lockstep: lane l's state `y[l]`,
@@ -290,9 +315,14 @@ pub fn one_coordinate_lanes(
         gather(&mut c[RATE + axis], order, |l| &ws[l].motion.rate[axis]);
         gather(&mut c[ACCEL + axis], order, |l| &ws[l].motion.accel[axis]);
     }
+    assert!(
+        ws.iter()
+            .all(|w| !w.torque.law().adds_torque() && w.torque.law() != LawSeries::Held),
+        "a batch runs the damper law only"
+    );
     gather(&mut c[C_PTO], order, |l| &ws[l].c_pto);
     let y0 = [0, 1].map(|i| Lanes(std::array::from_fn(|l| y[l][i])));
-    close_the_loop(program, c, y0, order, out);
+    close_the_loop(program, c, y0, order, out, |_, _| None);
 }
 
 /// Orders 0…`order` of one input slot of a batch from each lane's series of it.
@@ -323,19 +353,25 @@ fn moving_axes(pitch_only: bool) -> &'static [usize] {
 }
 
 /// Orders 1…`order` of `[ε, ε̇]` from `y` by `program`, the inputs in place:
-/// `ε_{k+1} = ε̇_k/(k+1)`, `ε̇_{k+1} = ε̈_k/(k+1)`.
+/// `ε_{k+1} = ε̇_k/(k+1)`, `ε̇_{k+1} = (ε̈_k + x_k)/(k+1)` with `x_k = extra(c, k)` where
+/// it is some (a PTO torque's `τ_k/M`; ε and ε̇ are in place to order k when it is
+/// asked). The damper's `|_, _| None` compiles to the loop without it.
 fn close_the_loop<L: Lane>(
     program: fn(&mut [Series<L>], usize) -> L,
     c: &mut [Series<L>],
     y: [L; 2],
     order: usize,
     out: &mut [[L; 2]],
+    mut extra: impl FnMut(&[Series<L>], usize) -> Option<L>,
 ) {
     c[EPS][0] = y[0];
     c[EPS_DOT][0] = y[1];
     out[0] = y;
     for k in 0..order {
-        let f = program(c, k);
+        let f = match extra(c, k) {
+            Some(x) => program(c, k) + x,
+            None => program(c, k),
+        };
         let next = 1.0 / (k as f64 + 1.0);
         c[EPS][k + 1] = c[EPS_DOT][k] * next;
         c[EPS_DOT][k + 1] = f * next;
@@ -398,15 +434,15 @@ pub fn input_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
         "the model has no Taylor series (only the generated full model of a one-coordinate \
          structure with the spec's own numbers has)",
     ))?;
-    if !pto.is_damper() {
-        return Err(NoSeries(
-            "the PTO law has no Taylor series (only the linear damper has)",
-        ));
-    }
+    let law = LawSeries::of(pto)?;
     let h_motion = excitation
         .series(t, order, &mut ws.motion)
         .ok_or(NoSeries("the excitation has no Taylor series"))?;
     let h_pto = c_pto_series(&pto.damping, t, order, &mut ws.c_pto);
+    if law == LawSeries::Disengaged {
+        ws.c_pto[..=order].fill(0.0);
+    }
+    ws.torque.set_law(law);
     Ok((program, h_motion.min(h_pto)))
 }
 

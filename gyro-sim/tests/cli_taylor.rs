@@ -1,5 +1,5 @@
 //! End-to-end tests of `gyro-sim simulate --integrator taylor` (docs/cli.md §3): it
-//! follows DOP853 on a chirp, and what has no series yet is refused (exit 2, nothing
+//! follows DOP853 on a chirp under three PTO laws, and what has no series yet is refused (exit 2, nothing
 //! written).
 
 use serde_json::Value;
@@ -28,29 +28,36 @@ fn summary(extra: &[&str]) -> Value {
     serde_json::from_str(&o.stdout).unwrap()
 }
 
-/// A 100 s chirp at 1e-9: the end state and the absorbed energy of the Taylor run agree
-/// with DOP853 at 1e-12 (ε̇ to 1e-7, energy to 1e-7 relative), with no rejected step.
+/// A 100 s chirp at 1e-9, with the damper, a spring–damper and latching: the end state
+/// and the absorbed energy of the Taylor run agree with DOP853 at 1e-12 (ε̇ to 1e-7,
+/// energy to 1e-7 relative), with no rejected step.
 #[test]
 fn taylor_follows_dop853_on_a_chirp() {
-    let t = summary(&["--integrator", "taylor"]);
-    let d = summary(&["--rtol", "1e-12", "--atol", "1e-12"]);
-    assert_eq!(t["integrator"], "taylor");
-    assert_eq!(t["steps_rejected"], 0);
-    let f = |v: &Value, k: &str| v["final"][k].as_f64().unwrap();
-    assert!(
-        (f(&t, "eps_dot") - f(&d, "eps_dot")).abs() < 1e-7,
-        "{t} vs {d}"
-    );
-    assert!((f(&t, "eps") - f(&d, "eps")).abs() < 1e-7);
-    let e = |v: &Value| v["energy_j"].as_f64().unwrap();
-    assert!(
-        (e(&t) - e(&d)).abs() < 1e-7 * e(&d),
-        "{} vs {}",
-        e(&t),
-        e(&d)
-    );
-    // It moved.
-    assert!(f(&d, "eps_dot").abs() > 0.01);
+    for law in [
+        &[][..],
+        &["--pto-law", "spring-damper", "--k-pto", "1500"],
+        &["--pto-law", "latching", "--latch-hold", "0.5"],
+    ] {
+        let t = summary(&[&["--integrator", "taylor"], law].concat());
+        let d = summary(&[&["--rtol", "1e-12", "--atol", "1e-12"], law].concat());
+        assert_eq!(t["integrator"], "taylor");
+        assert_eq!(t["steps_rejected"], 0);
+        let f = |v: &Value, k: &str| v["final"][k].as_f64().unwrap();
+        assert!(
+            (f(&t, "eps_dot") - f(&d, "eps_dot")).abs() < 1e-7,
+            "{law:?}: {t} vs {d}"
+        );
+        assert!((f(&t, "eps") - f(&d, "eps")).abs() < 1e-7, "{law:?}");
+        let e = |v: &Value| v["energy_j"].as_f64().unwrap();
+        assert!(
+            (e(&t) - e(&d)).abs() < 1e-7 * e(&d),
+            "{law:?}: {} vs {}",
+            e(&t),
+            e(&d)
+        );
+        // It moved.
+        assert!(f(&d, "eps_dot").abs() > 0.01, "{law:?}");
+    }
 }
 
 /// Runs without series yet are usage errors naming the flag, and leave no file.
@@ -62,8 +69,8 @@ fn runs_without_series_are_refused() {
     for (extra, says) in [
         (vec!["--model", "linear"], "found model linear"),
         (
-            vec!["--pto-law", "spring-damper", "--k-pto", "100"],
-            "found law spring-damper",
+            vec!["--pto-law", "saturated", "--max-torque", "100"],
+            "found law saturated",
         ),
         (vec!["--spec", s(&twin)], "several coordinates"),
     ] {

@@ -662,6 +662,7 @@ pub fn taylor_file(d: &Derivation) -> TokenStream {
     let f_general = program_function(&general, "eps_ddot_order", "SLOTS", doc);
     let f_pitch = program_function(&pitch, "eps_ddot_order_pitch", "PITCH_SLOTS", pitch_doc);
     let (slots, pitch_slots) = (lit(general.slots), lit(pitch.slots));
+    let inverse_mass = super::expr::float_literal(inverse_mass(d));
     quote! {
         #![doc = #module_doc]
         use crate::series::{#(#helpers),*};
@@ -684,8 +685,16 @@ pub fn taylor_file(d: &Derivation) -> TokenStream {
             pitch_slots: PITCH_SLOTS,
             eps_ddot_order_pitch: eps_ddot_order_pitch::<f64>,
             eps_ddot_order_pitch_lanes: eps_ddot_order_pitch::<Lanes>,
+            inverse_mass: #inverse_mass,
         };
     }
+}
+
+/// `1/M`, the inverse of the generalized mass about the gimbal axis: a number, since M
+/// of a one-coordinate structure is a positive constant (`models::check_mass`). A PTO
+/// torque τ other than the damper's enters ε̈ as `τ/M` (gyro-engine's `pto::series`).
+fn inverse_mass(d: &Derivation) -> f64 {
+    1.0 / d.system.pool.eval(d.equation.mass, &d.system.values())
 }
 
 #[cfg(test)]

@@ -155,7 +155,7 @@ fn ramp_and_chirp_end_are_followed() {
     assert!(e_ref > 0.0);
 }
 
-/// What has no series is refused with the reason: the linear model, a spring–damper PTO.
+/// What has no series is refused with the reason: the linear model, a saturated PTO.
 #[test]
 fn runs_without_series_are_refused() {
     let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], TAU).unwrap();
@@ -166,14 +166,114 @@ fn runs_without_series_are_refused() {
         matches!(&e, IntegrateError::InvalidArgument(m) if m.contains("model")),
         "{e}"
     );
-    let spring = Pto {
+    let saturated = Pto {
         damping: PtoLaw::Constant(1000.0),
-        control: Control::SpringDamper { stiffness: 10.0 },
+        control: Control::Saturated {
+            stiffness: 10.0,
+            max_torque: 100.0,
+        },
     };
-    let cfg = RunConfig::new(1.0, spring).with_integrator(taylor);
+    let cfg = RunConfig::new(1.0, saturated).with_integrator(taylor);
     let e = run(&model(ModelKind::Full), &waves, &cfg, &mut NoObserver).unwrap_err();
     assert!(
-        matches!(&e, IntegrateError::InvalidArgument(m) if m.contains("PTO")),
+        matches!(&e, IntegrateError::InvalidArgument(m) if m.contains("saturated")),
         "{e}"
     );
+}
+
+/// The smooth torque laws under the Taylor method (their torque's series added as τ/M,
+/// pto::series) follow DOP853: spring–dampers of negative and positive stiffness and
+/// Coulomb friction, 20 s of the 8° harmonic case with 3° roll (the general program),
+/// every 0.1 s of dense output within 1e-8 of DOP853 at 1e-12, the absorbed energy
+/// within 1e-7 relative, no step rejected.
+#[test]
+fn torque_laws_follow_dop853() {
+    let waves = Harmonic::from_degrees([3.0, 8.0, 0.0], TAU).unwrap();
+    for control in [
+        Control::SpringDamper { stiffness: -200.0 },
+        Control::SpringDamper { stiffness: 8000.0 },
+        Control::Coulomb {
+            torque: 300.0,
+            rate_scale: 0.05,
+        },
+    ] {
+        let pto = Pto::new(PtoLaw::Constant(2000.0), control);
+        let cfg = RunConfig::new(20.0, pto);
+        let energy_and_grid = |integrator| {
+            let mut meter = crate::pto::PtoMeter::new(pto);
+            let mut out = Vec::new();
+            let o = {
+                let mut grid = GridSampler::new(0.1, |_, y: State| {
+                    out.push(y);
+                    ControlFlow::Continue(())
+                });
+                let cfg = cfg.with_integrator(integrator);
+                let observers = &mut (&mut grid, &mut meter);
+                run(&model(ModelKind::Full), &waves, &cfg, observers).unwrap()
+            };
+            (out, meter.metrics().mean_power_w, o)
+        };
+        let (reference, e_ref, _) = energy_and_grid(Integrator::dop853(1e-12, 1e-12));
+        let (taylor, e_t, o) = energy_and_grid(Integrator::Taylor(Taylor::new(1e-12, 1e-12)));
+        for i in 0..2 {
+            let d = max_difference(&reference, &taylor, i);
+            assert!(d < 1e-8, "{control:?} component {i}: off DOP853 by {d:e}");
+        }
+        assert!(
+            (e_ref - e_t).abs() < 1e-7 * e_ref.abs(),
+            "{control:?}: {e_ref} J vs {e_t} J"
+        );
+        assert!(
+            reference.iter().any(|y| y[1].abs() > 0.1),
+            "{control:?}: at rest?"
+        );
+        assert_eq!(o.stats.rejected, 0);
+    }
+}
+
+/// Latching and declutching under the Taylor method (each mode's series: the damper, the
+/// damper at zero, the held precession) switch where DOP853 does: the same switches,
+/// each instant within 1e-9 s of DOP853's at 1e-12, and the same end state to 1e-8.
+#[test]
+fn switching_laws_follow_dop853() {
+    let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 5.0).unwrap();
+    for control in [
+        Control::Latching {
+            hold: 0.4,
+            latched: false,
+        },
+        Control::Declutching {
+            duration: 0.3,
+            declutched: false,
+        },
+    ] {
+        let cfg = RunConfig::new(30.0, Pto::new(PtoLaw::Constant(3000.0), control));
+        let switched = |integrator| {
+            crate::simulate::run_switched(
+                &model(ModelKind::Full),
+                &waves,
+                &cfg.with_integrator(integrator),
+                &mut NoObserver,
+            )
+            .unwrap()
+        };
+        let reference = switched(Integrator::dop853(1e-12, 1e-12));
+        let taylor = switched(Integrator::Taylor(Taylor::new(1e-12, 1e-12)));
+        assert!(reference.switches.len() > 10, "{control:?}: few switches");
+        assert_eq!(
+            reference.switches.len(),
+            taylor.switches.len(),
+            "{control:?}"
+        );
+        for (a, b) in reference.switches.iter().zip(&taylor.switches) {
+            assert_eq!(a.kind, b.kind);
+            assert!((a.t - b.t).abs() < 1e-9, "{control:?}: {a:?} vs {b:?}");
+        }
+        let (ya, yb) = (reference.outcome.y, taylor.outcome.y);
+        assert!(
+            (ya[0] - yb[0]).abs() < 1e-8 && (ya[1] - yb[1]).abs() < 1e-8,
+            "{control:?}: {ya:?} vs {yb:?}"
+        );
+        assert_eq!(taylor.outcome.stats.rejected, 0);
+    }
 }

@@ -6,6 +6,7 @@
 
 pub mod law;
 pub mod metrics;
+pub mod series;
 
 pub use law::{Control, DEFAULT_COULOMB_RATE, Pto};
 pub use metrics::{PtoMeter, PtoMetrics};

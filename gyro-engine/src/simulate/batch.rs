@@ -98,6 +98,18 @@ fn batch_method(
     Ok(first)
 }
 
+/// A batch's lanes run the damper (engaged or not): the torque of the other laws is
+/// built per case (`pto::series`), which the lanes do not.
+fn damper_only(ws: &Workspace) -> Result<(), crate::integrate::NoSeries> {
+    use crate::pto::series::LawSeries;
+    match ws.torque.law() {
+        LawSeries::Damper | LawSeries::Disengaged => Ok(()),
+        _ => Err(crate::integrate::NoSeries(
+            "a batch runs the damper PTO law only (the other laws run one case at a time)",
+        )),
+    }
+}
+
 /// One case of a batch: where it is, and how it ended.
 struct Lane<'a, E: ?Sized> {
     excitation: &'a E,
@@ -163,7 +175,9 @@ impl Batch {
                 continue;
             }
             let pto = &lane.cfg.pto;
-            match input_series(model, lane.excitation, pto, lane.out.t, p, &mut self.ws[l]) {
+            match input_series(model, lane.excitation, pto, lane.out.t, p, &mut self.ws[l])
+                .and_then(|r| damper_only(&self.ws[l]).map(|()| r))
+            {
                 Ok((prog, horizon)) => {
                     lane.horizon = horizon;
                     lane.out.stats.rhs_evals += 1;

@@ -101,7 +101,8 @@ impl Integrator {
 /// The integrator a study runs its cases with, at tolerances `rtol`, `atol`: the Taylor
 /// method where the case has series — a model with generated series code (the
 /// specialised full model of a one-coordinate structure), an excitation with its own
-/// (harmonic, chirp, irregular), the damper PTO law, tolerances in (0, 1) — and DOP853
+/// (harmonic, chirp, irregular), a PTO law with series (all but the saturated and
+/// rated: `pto::series`), tolerances in (0, 1) — and DOP853
 /// otherwise. On the paper's workloads the Taylor method is the faster of the two at the
 /// same tolerance (README, "Our Taylor method against heyoka") and agrees with DOP853
 /// to the tolerances the studies' tests state (studies/taylor_tests.rs).
@@ -113,7 +114,7 @@ pub fn study_integrator<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
     atol: f64,
 ) -> Integrator {
     let series = model.is_some_and(|m| m.series().is_some())
-        && pto.is_damper()
+        && crate::pto::series::has_series(pto)
         && excitation
             .series(0.0, 2, &mut crate::series::MotionSeries::default())
             .is_some();
@@ -224,7 +225,8 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> System for Rhs<'_, M,
         [y[1], self.eps_ddot(t, y)]
     }
 
-    /// The model's generated series with the excitation's and c_PTO's (the damper only).
+    /// The model's generated series with the excitation's, c_PTO's and the law's torque
+    /// (`pto::series`).
     fn series(
         &mut self,
         t: f64,

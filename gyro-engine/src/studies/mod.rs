@@ -163,9 +163,10 @@ pub(crate) fn batch_fits(n: usize) -> bool {
     (3..=crate::series::LANES).contains(&n)
 }
 
-/// Whether a case's run takes the Taylor method (and so may join a batch).
+/// Whether a case's run takes the Taylor method with the damper (and so may join a
+/// batch: the lanes build no other law's torque).
 pub(crate) fn taylor(cfg: &crate::simulate::RunConfig) -> bool {
-    matches!(cfg.integrator, crate::simulate::Integrator::Taylor(_))
+    matches!(cfg.integrator, crate::simulate::Integrator::Taylor(_)) && cfg.pto.is_damper()
 }
 
 /// The model's one-coordinate equation when the runs `cfgs` can go in one batch of

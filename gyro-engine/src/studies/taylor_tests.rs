@@ -78,6 +78,17 @@ fn the_taylor_method_is_picked_only_where_there_are_series() {
     };
     assert!(matches!(
         pick(Some(&model), &spring, 1e-9),
+        Integrator::Taylor(_)
+    ));
+    let saturated = Pto {
+        damping: PtoLaw::Constant(1000.0),
+        control: Control::Saturated {
+            stiffness: 10.0,
+            max_torque: 50.0,
+        },
+    };
+    assert!(matches!(
+        pick(Some(&model), &saturated, 1e-9),
         Integrator::Dop853(_)
     ));
     // A tolerance the Taylor method refuses (≥ 1) stays with DOP853, which reports it.

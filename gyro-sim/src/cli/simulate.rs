@@ -234,10 +234,11 @@ fn refuse_taylor_without_series(
             equations.flavour_name()
         )));
     }
-    if !pto.is_damper() {
+    if !gyro_engine::pto::series::has_series(pto) {
         return Err(CliError::Usage(format!(
-            "--integrator taylor: expected the damper PTO law (the other laws have no series \
-             yet; use dop853), found law {}",
+            "--integrator taylor: expected a PTO law with a Taylor series (damper, \
+             spring-damper, coulomb, latching, declutching or mppt; use dop853 for the \
+             saturated and rated laws, which switch at their limits), found law {}",
             pto.control.name()
         )));
     }

@@ -75,4 +75,5 @@ pub const SERIES: SeriesModel = SeriesModel {
     pitch_slots: PITCH_SLOTS,
     eps_ddot_order_pitch: eps_ddot_order_pitch::<f64>,
     eps_ddot_order_pitch_lanes: eps_ddot_order_pitch::<Lanes>,
+    inverse_mass: 0.0002658884996576686,
 };
