@@ -271,7 +271,7 @@ pub fn one_coordinate(
             let inverse_mass = model.inverse_mass;
             let torque = &mut ws.torque;
             close_the_loop(program, c, *y, order, out, |c: &[Coefficients], k| {
-                Some(torque.order(&c[EPS], &c[EPS_DOT], k) * inverse_mass)
+                Some(torque.order(&c[EPS], &c[EPS_DOT], &c[C_PTO], k) * inverse_mass)
             });
         }
         _ => close_the_loop(program, c, *y, order, out, |_, _| None),
@@ -415,7 +415,11 @@ pub fn rhs_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
     out: &mut [[f64; 2]],
 ) -> Result<f64, NoSeries> {
     let (program, horizon) = input_series(model, excitation, pto, t, order, ws)?;
+    let on_the_limit = ws.torque.choose_side(y, ws.c_pto[0]);
     one_coordinate(&program, y, order, ws, out);
+    if on_the_limit && ws.torque.heads_beyond(&out[..=order], &ws.c_pto) {
+        one_coordinate(&program, y, order, ws, out);
+    }
     Ok(horizon)
 }
 
@@ -434,7 +438,7 @@ pub fn input_series<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
         "the model has no Taylor series (only the generated full model of a one-coordinate \
          structure with the spec's own numbers has)",
     ))?;
-    let law = LawSeries::of(pto)?;
+    let law = LawSeries::of(pto);
     let h_motion = excitation
         .series(t, order, &mut ws.motion)
         .ok_or(NoSeries("the excitation has no Taylor series"))?;

@@ -68,10 +68,6 @@ fn runs_without_series_are_refused() {
     let twin = workspace_file("model-spec/specs/twin-gyro.toml");
     for (extra, says) in [
         (vec!["--model", "linear"], "found model linear"),
-        (
-            vec!["--pto-law", "saturated", "--max-torque", "100"],
-            "found law saturated",
-        ),
         (vec!["--spec", s(&twin)], "several coordinates"),
     ] {
         let mut args = vec![

@@ -109,6 +109,21 @@ pub trait System<const N: usize = 2> {
     ) -> Result<f64, NoSeries> {
         Err(NoSeries("this system provides no Taylor series"))
     }
+
+    /// The first instant in `(t, t + h]` where the series `coeffs` that [`System::series`]
+    /// gave at `t` (with `ws`) stop being the solution's, because a part of the right-hand
+    /// side switches there (a PTO law's limit), if one is; `h()` is the step the
+    /// integrator would take. The Taylor step then ends on it. The default switches
+    /// never, and asks for no step.
+    fn series_switch(
+        &mut self,
+        _t: f64,
+        _coeffs: &[[f64; N]],
+        _ws: &crate::series::Workspace,
+        _h: &dyn Fn() -> f64,
+    ) -> Option<f64> {
+        None
+    }
 }
 
 /// Why a [`System`] has no Taylor series: which of its parts has none.

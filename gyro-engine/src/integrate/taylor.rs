@@ -182,7 +182,10 @@ impl Solver for Taylor {
             return Ok(out);
         }
         loop {
-            if self.advance(&c[..=p], horizon, t_end, &mut out, observer)? {
+            let h = || self.step_size(&out.y, &c[..=p]);
+            let switch = sys.series_switch(out.t, &c[..=p], &ws, &h);
+            let ends = switch.map_or(horizon, |s| horizon.min(s));
+            if self.advance(&c[..=p], ends, t_end, &mut out, observer)? {
                 break;
             }
             horizon = series(sys, out.t, &out.y, &mut c, &mut ws)?;

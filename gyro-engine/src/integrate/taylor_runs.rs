@@ -155,7 +155,7 @@ fn ramp_and_chirp_end_are_followed() {
     assert!(e_ref > 0.0);
 }
 
-/// What has no series is refused with the reason: the linear model, a saturated PTO.
+/// What has no series is refused with the reason: the linear model.
 #[test]
 fn runs_without_series_are_refused() {
     let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], TAU).unwrap();
@@ -166,26 +166,14 @@ fn runs_without_series_are_refused() {
         matches!(&e, IntegrateError::InvalidArgument(m) if m.contains("model")),
         "{e}"
     );
-    let saturated = Pto {
-        damping: PtoLaw::Constant(1000.0),
-        control: Control::Saturated {
-            stiffness: 10.0,
-            max_torque: 100.0,
-        },
-    };
-    let cfg = RunConfig::new(1.0, saturated).with_integrator(taylor);
-    let e = run(&model(ModelKind::Full), &waves, &cfg, &mut NoObserver).unwrap_err();
-    assert!(
-        matches!(&e, IntegrateError::InvalidArgument(m) if m.contains("saturated")),
-        "{e}"
-    );
 }
 
-/// The smooth torque laws under the Taylor method (their torque's series added as τ/M,
-/// pto::series) follow DOP853: spring–dampers of negative and positive stiffness and
-/// Coulomb friction, 20 s of the 8° harmonic case with 3° roll (the general program),
-/// every 0.1 s of dense output within 1e-8 of DOP853 at 1e-12, the absorbed energy
-/// within 1e-7 relative, no step rejected.
+/// The torque laws under the Taylor method (their torque's series added as τ/M,
+/// pto::series) follow DOP853: spring–dampers of negative and positive stiffness,
+/// Coulomb friction, and the saturated and rated laws (their steps ending where the
+/// limit is reached or left); 20 s of the 8° harmonic case with 3° roll (the general
+/// program), every 0.1 s of dense output within 1e-8 of DOP853 at 1e-12, the mean power
+/// within 1e-7 relative, no step rejected, and the limits kept to 1e-9 relative.
 #[test]
 fn torque_laws_follow_dop853() {
     let waves = Harmonic::from_degrees([3.0, 8.0, 0.0], TAU).unwrap();
@@ -195,6 +183,14 @@ fn torque_laws_follow_dop853() {
         Control::Coulomb {
             torque: 300.0,
             rate_scale: 0.05,
+        },
+        Control::Saturated {
+            stiffness: 500.0,
+            max_torque: 600.0,
+        },
+        Control::Rated {
+            stiffness: 0.0,
+            max_power: 400.0,
         },
     ] {
         let pto = Pto::new(PtoLaw::Constant(2000.0), control);
@@ -211,10 +207,28 @@ fn torque_laws_follow_dop853() {
                 let observers = &mut (&mut grid, &mut meter);
                 run(&model(ModelKind::Full), &waves, &cfg, observers).unwrap()
             };
-            (out, meter.metrics().mean_power_w, o)
+            (out, meter.metrics(), o)
         };
-        let (reference, e_ref, _) = energy_and_grid(Integrator::dop853(1e-12, 1e-12));
-        let (taylor, e_t, o) = energy_and_grid(Integrator::Taylor(Taylor::new(1e-12, 1e-12)));
+        let (reference, m_ref, _) = energy_and_grid(Integrator::dop853(1e-12, 1e-12));
+        let (taylor, m_t, o) = energy_and_grid(Integrator::Taylor(Taylor::new(1e-12, 1e-12)));
+        let (e_ref, e_t) = (m_ref.mean_power_w, m_t.mean_power_w);
+        match control {
+            Control::Saturated { max_torque, .. } => {
+                assert!(m_t.peak_torque_nm <= max_torque * (1.0 + 1e-9), "{m_t:?}");
+                assert!(
+                    m_t.peak_torque_nm > 0.99 * max_torque,
+                    "never saturated: {m_t:?}"
+                );
+            }
+            Control::Rated { max_power, .. } => {
+                assert!(m_t.peak_power_w <= max_power * (1.0 + 1e-9), "{m_t:?}");
+                assert!(
+                    m_t.peak_power_w > 0.99 * max_power,
+                    "never limited: {m_t:?}"
+                );
+            }
+            _ => {}
+        }
         for i in 0..2 {
             let d = max_difference(&reference, &taylor, i);
             assert!(d < 1e-8, "{control:?} component {i}: off DOP853 by {d:e}");

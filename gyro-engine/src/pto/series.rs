@@ -8,11 +8,12 @@
 //! k of τ_x, which needs ε and ε̇ to order k only, so the loop of the series closes as
 //! for the damper. The switching laws are smooth within each mode (latching: free or
 //! held; declutching: engaged or free), which is all a step of [`crate::simulate::run_switched`]
-//! sees. The saturated and rated laws switch between a spring–damper and a limit
-//! inside a mode, at instants no step locates: they have no series.
+//! sees. The saturated and rated laws are smooth on each side of their limit — the
+//! spring–damper below it; `τ = ±τ_max`, or `τ = ±P_max/ε̇`, beyond it — and a Taylor step
+//! ends where the limit is reached or left ([`TorqueSeries::exit_within`], the root of
+//! the limit function on the step's polynomial), so no step straddles the kink.
 
-use crate::integrate::NoSeries;
-use crate::series::{Coefficients, MAX_ORDER, cauchy};
+use crate::series::{Coefficients, MAX_ORDER, at_order_0, cauchy, reciprocal};
 
 use super::{Control, Pto};
 
@@ -39,12 +40,35 @@ pub enum LawSeries {
         /// ω_C, rad/s.
         rate_scale: f64,
     },
+    /// The spring–damper below its limit, and beyond it the limit (`Limit`).
+    Limited {
+        /// k_PTO, N m/rad.
+        stiffness: f64,
+        /// The limit: a torque or a power.
+        limit: Limit,
+        /// Beyond the limit, the sign σ of the torque there (`τ = σ τ_max`, or
+        /// `τ = σ P_max/|ε̇|`); below it, none.
+        beyond: Option<f64>,
+    },
 }
 
+/// The limit of a saturated or rated law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Limit {
+    /// `|τ| ≤ τ_max`, N m.
+    Torque(f64),
+    /// `|τ ε̇| ≤ P_max`, W.
+    Power(f64),
+}
+
+/// How close to its limit (relative to it) a state counts as on it: the instants a step
+/// ends on are roots to a few ulps, the limit function there a rounding error.
+const ON_THE_LIMIT: f64 = 1e-9;
+
 impl LawSeries {
-    /// The series form of `pto`'s law in the mode it is in, or why it has none.
-    pub fn of(pto: &Pto) -> Result<LawSeries, NoSeries> {
-        Ok(match pto.control {
+    /// The series form of `pto`'s law in the mode it is in (every law has one).
+    pub fn of(pto: &Pto) -> LawSeries {
+        match pto.control {
             Control::Damper
             | Control::Mppt { .. }
             | Control::Latching { latched: false, .. }
@@ -57,25 +81,43 @@ impl LawSeries {
             } => LawSeries::Disengaged,
             Control::SpringDamper { stiffness } => LawSeries::Spring { stiffness },
             Control::Coulomb { torque, rate_scale } => LawSeries::Coulomb { torque, rate_scale },
-            Control::Saturated { .. } | Control::Rated { .. } => {
-                return Err(NoSeries(
-                    "the saturated and rated PTO laws have no Taylor series (they switch \
-                     where the torque or power reaches its limit, which a Taylor step does \
-                     not locate): use DOP853 or RK4",
-                ));
-            }
-        })
+            Control::Saturated {
+                stiffness,
+                max_torque,
+            } => LawSeries::Limited {
+                stiffness,
+                limit: Limit::Torque(max_torque),
+                beyond: None,
+            },
+            Control::Rated {
+                stiffness,
+                max_power,
+            } => LawSeries::Limited {
+                stiffness,
+                limit: Limit::Power(max_power),
+                beyond: None,
+            },
+        }
     }
 
     /// Whether the law adds a torque beyond the damper's (`τ_x ≠ 0`).
     pub fn adds_torque(&self) -> bool {
-        matches!(self, LawSeries::Spring { .. } | LawSeries::Coulomb { .. })
+        matches!(
+            self,
+            LawSeries::Spring { .. } | LawSeries::Coulomb { .. } | LawSeries::Limited { .. }
+        )
     }
 }
 
-/// Whether the Taylor method can run `pto`'s law.
-pub fn has_series(pto: &Pto) -> bool {
-    LawSeries::of(pto).is_ok()
+/// By how much the spring–damper `τ_sd = −c ε̇ − k ε` passes `limit` at `(ε, ε̇)`:
+/// `|τ_sd| − τ_max` or `|τ_sd ε̇| − P_max` (negative below the limit), and the sign of τ_sd.
+fn overshoot(stiffness: f64, limit: Limit, eps: f64, eps_dot: f64, c: f64) -> (f64, f64) {
+    let tau = -c * eps_dot - stiffness * eps;
+    let over = match limit {
+        Limit::Torque(max) => tau.abs() - max,
+        Limit::Power(max) => (tau * eps_dot).abs() - max,
+    };
+    (over, tau.signum())
 }
 
 /// The series of τ_x being built order by order along one Taylor step, with what the
@@ -83,6 +125,7 @@ pub fn has_series(pto: &Pto) -> bool {
 #[derive(Clone, Debug)]
 pub struct TorqueSeries {
     law: LawSeries,
+    /// tanh u (Coulomb), or 1/ε̇ (a rated law beyond its limit).
     tanh: Coefficients,
     sech2: Coefficients,
 }
@@ -107,12 +150,125 @@ impl TorqueSeries {
         self.law = law;
     }
 
-    /// Order k of τ_x from ε and ε̇ at orders 0…k (and this builder's orders below k).
-    /// The tanh recurrence is `k t_k = Σ_{j=1..k} j u_j s_{k−j}`, `s_k = −(t²)_k`
-    /// (from `t′ = s u′`, Jorba & Zou 2005, §2).
-    pub fn order(&mut self, eps: &Coefficients, eps_dot: &Coefficients, k: usize) -> f64 {
+    /// For a limited law, the side of its limit the state `y` (c_PTO `c`) is on, set in
+    /// the law; true when `y` is on the limit itself, where the side is the one the
+    /// motion heads to ([`TorqueSeries::heads_beyond`] on the series below it decides).
+    pub fn choose_side(&mut self, y: &[f64; 2], c: f64) -> bool {
+        let LawSeries::Limited {
+            stiffness,
+            limit,
+            ref mut beyond,
+        } = self.law
+        else {
+            return false;
+        };
+        let (over, sign) = overshoot(stiffness, limit, y[0], y[1], c);
+        let scale = match limit {
+            Limit::Torque(m) | Limit::Power(m) => m,
+        };
+        *beyond = (over > ON_THE_LIMIT * scale).then_some(sign);
+        over.abs() <= ON_THE_LIMIT * scale
+    }
+
+    /// On the limit, with the series `s` (`[ε_k, ε̇_k]`) computed below it and c_PTO's
+    /// `c`: whether the overshoot grows (`d/dt` of it at τ = 0 positive), so that the
+    /// motion goes beyond; then the law is set beyond, with the torque's sign.
+    pub fn heads_beyond(&mut self, s: &[[f64; 2]], c: &Coefficients) -> bool {
+        let LawSeries::Limited {
+            stiffness,
+            limit,
+            ref mut beyond,
+        } = self.law
+        else {
+            return false;
+        };
+        let [eps, rate] = [0, 1].map(|i| [s[0][i], s.get(1).map_or(0.0, |r| r[i])]);
+        let tau = -c[0] * rate[0] - stiffness * eps[0];
+        let tau_1 = -(c[0] * rate[1] + c[1] * rate[0]) - stiffness * eps[1];
+        let growth = match limit {
+            Limit::Torque(_) => tau.signum() * tau_1,
+            Limit::Power(_) => (tau * rate[0]).signum() * (tau_1 * rate[0] + tau * rate[1]),
+        };
+        if growth > 0.0 {
+            *beyond = Some(tau.signum());
+        }
+        growth > 0.0
+    }
+
+    /// For a limited law, the first instant in `(t, t + h]` where the step's polynomial
+    /// `coeffs` (c_PTO's series `c`) reaches the limit from below it, or leaves it from
+    /// beyond: the overshoot's sign change, bracketed on eight points of the step and
+    /// found by Brent's method. Two crossings between neighbouring points are not seen
+    /// (a step is a small part of a forcing period).
+    pub fn exit_within(
+        &self,
+        t: f64,
+        coeffs: &[[f64; 2]],
+        c: &Coefficients,
+        h: f64,
+    ) -> Option<f64> {
+        let LawSeries::Limited {
+            stiffness,
+            limit,
+            beyond,
+        } = self.law
+        else {
+            return None;
+        };
+        let side = if beyond.is_some() { -1.0 } else { 1.0 };
+        let poly = |a: &[f64], tau: f64| a.iter().rev().fold(0.0, |acc, v| acc * tau + v);
+        let g = |tau: f64| {
+            let y = [0, 1].map(|i| coeffs.iter().rev().fold(0.0, |acc, r| acc * tau + r[i]));
+            side * overshoot(stiffness, limit, y[0], y[1], poly(&c[..coeffs.len()], tau)).0
+        };
+        // Inside the side the step starts on, whatever rounding says at τ = 0.
+        let (mut a, mut ga) = (0.0, -f64::MIN_POSITIVE);
+        for j in 1..=8 {
+            let b = h * j as f64 / 8.0;
+            let gb = g(b);
+            if gb > 0.0 {
+                let root = crate::analysis::extremes::brent(g, a, b, ga, gb);
+                return (root > 0.0).then_some(t + root);
+            }
+            (a, ga) = (b, gb);
+        }
+        None
+    }
+
+    /// Order k of τ_x from ε, ε̇ and c_PTO at orders 0…k (and this builder's orders below
+    /// k). The tanh recurrence is `k t_k = Σ_{j=1..k} j u_j s_{k−j}`, `s_k = −(t²)_k`
+    /// (from `t′ = s u′`, Jorba & Zou 2005, §2). Beyond a limit, τ_x undoes the damper's
+    /// part, `τ_x = τ + c ε̇`.
+    pub fn order(
+        &mut self,
+        eps: &Coefficients,
+        eps_dot: &Coefficients,
+        c: &Coefficients,
+        k: usize,
+    ) -> f64 {
         match self.law {
-            LawSeries::Spring { stiffness } => -stiffness * eps[k],
+            LawSeries::Spring { stiffness }
+            | LawSeries::Limited {
+                stiffness,
+                beyond: None,
+                ..
+            } => -stiffness * eps[k],
+            LawSeries::Limited {
+                limit,
+                beyond: Some(sign),
+                ..
+            } => {
+                let tau = match limit {
+                    Limit::Torque(max) => at_order_0(k, sign * max),
+                    Limit::Power(max) => {
+                        // τ = σ P_max/|ε̇| = σ P_max sgn(ε̇₀)/ε̇: ε̇ keeps its sign beyond
+                        // the limit (|τ_sd ε̇| > P_max > 0 there).
+                        self.tanh[k] = reciprocal(eps_dot, &self.tanh, k);
+                        sign * max * eps_dot[0].signum() * self.tanh[k]
+                    }
+                };
+                tau + cauchy(c, eps_dot, k)
+            }
             LawSeries::Coulomb { torque, rate_scale } => {
                 let t = if k == 0 {
                     (eps_dot[0] / rate_scale).tanh()
@@ -149,7 +305,7 @@ mod tests {
             torque: tc,
             rate_scale: w,
         });
-        let s: Vec<f64> = (0..=20).map(|k| b.order(&eps, &rate, k)).collect();
+        let s: Vec<f64> = (0..=20).map(|k| b.order(&eps, &rate, &eps, k)).collect();
         assert_eq!(s[0], law(0.0));
         let h = 1e-4;
         let d1 = (law(h) - law(-h)) / (2.0 * h);
@@ -160,7 +316,7 @@ mod tests {
         // The spring is −k ε order by order.
         let mut spring = TorqueSeries::new(LawSeries::Spring { stiffness: 3.0 });
         let e = std::array::from_fn(|k| k as f64);
-        assert_eq!(spring.order(&e, &rate, 4), -12.0);
+        assert_eq!(spring.order(&e, &rate, &e, 4), -12.0);
     }
 
     #[test]
@@ -171,13 +327,14 @@ mod tests {
                 hold: 1.0,
                 latched: true
             })),
-            Ok(LawSeries::Held)
+            LawSeries::Held
         );
-        let e = LawSeries::of(&pto(Control::Saturated {
-            stiffness: 0.0,
-            max_torque: 1.0,
-        }))
-        .unwrap_err();
-        assert!(e.0.contains("saturated"), "{}", e.0);
+        assert!(
+            LawSeries::of(&pto(Control::Saturated {
+                stiffness: 0.0,
+                max_torque: 1.0,
+            }))
+            .adds_torque()
+        );
     }
 }

@@ -101,20 +101,17 @@ impl Integrator {
 /// The integrator a study runs its cases with, at tolerances `rtol`, `atol`: the Taylor
 /// method where the case has series — a model with generated series code (the
 /// specialised full model of a one-coordinate structure), an excitation with its own
-/// (harmonic, chirp, irregular), a PTO law with series (all but the saturated and
-/// rated: `pto::series`), tolerances in (0, 1) — and DOP853
+/// (harmonic, chirp, irregular), tolerances in (0, 1) — and DOP853
 /// otherwise. On the paper's workloads the Taylor method is the faster of the two at the
 /// same tolerance (README, "Our Taylor method against heyoka") and agrees with DOP853
 /// to the tolerances the studies' tests state (studies/taylor_tests.rs).
 pub fn study_integrator<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized>(
     model: Option<&M>,
     excitation: &E,
-    pto: &Pto,
     rtol: f64,
     atol: f64,
 ) -> Integrator {
     let series = model.is_some_and(|m| m.series().is_some())
-        && crate::pto::series::has_series(pto)
         && excitation
             .series(0.0, 2, &mut crate::series::MotionSeries::default())
             .is_some();
@@ -236,6 +233,23 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> System for Rhs<'_, M,
         out: &mut [State],
     ) -> Result<f64, crate::integrate::NoSeries> {
         crate::series::rhs_series(self.model, self.excitation, &self.pto, t, y, order, ws, out)
+    }
+
+    /// Where a saturated or rated law reaches or leaves its limit within the step.
+    fn series_switch(
+        &mut self,
+        t: f64,
+        coeffs: &[State],
+        ws: &crate::series::Workspace,
+        h: &dyn Fn() -> f64,
+    ) -> Option<f64> {
+        if !matches!(
+            ws.torque.law(),
+            crate::pto::series::LawSeries::Limited { .. }
+        ) {
+            return None;
+        }
+        ws.torque.exit_within(t, coeffs, &ws.c_pto, h())
     }
 }
 

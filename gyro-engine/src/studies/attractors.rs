@@ -377,13 +377,7 @@ fn converge<M: EquationOfMotion + Sync + ?Sized>(
                 t_end: t + extra,
                 y0: y,
                 pto: PtoLaw::Constant(c_pto).into(),
-                integrator: study_integrator(
-                    Some(model),
-                    excitation,
-                    &PtoLaw::Constant(c_pto).into(),
-                    1e-10,
-                    1e-10,
-                ),
+                integrator: study_integrator(Some(model), excitation, 1e-10, 1e-10),
             };
             y = crate::simulate::run(model, excitation, &cfg, &mut ())?.y;
             t += extra;

@@ -122,7 +122,7 @@ fn chirp_case(
         opts.sweep,
     )?;
     let pto = PtoLaw::Constant(opts.c_pto);
-    let integrator = study_integrator(equation, &chirp, &pto.into(), opts.rtol, opts.atol);
+    let integrator = study_integrator(equation, &chirp, opts.rtol, opts.atol);
     let cfg = RunConfig::new(opts.duration, pto).with_integrator(integrator);
     Ok((chirp, cfg))
 }

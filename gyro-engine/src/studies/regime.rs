@@ -164,13 +164,7 @@ pub fn steady_run<R: OneCoordinate + ?Sized>(
     let t0 = excitation.pitch_maximum(n0);
     let t1 = excitation.pitch_maximum(n0 + opts.window_periods as i64);
     let pto = PtoLaw::Constant(c_pto);
-    let integrator = study_integrator(
-        model.equation(),
-        excitation,
-        &pto.into(),
-        opts.rtol,
-        opts.atol,
-    );
+    let integrator = study_integrator(model.equation(), excitation, opts.rtol, opts.atol);
     let cfg = RunConfig::new(t1, pto)
         .with_initial_state(opts.y0)
         .with_integrator(integrator);

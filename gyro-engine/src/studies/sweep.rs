@@ -171,7 +171,7 @@ impl<'e> Ramp<'e> {
     ) -> Self {
         let duration = ramp_periods as f64 * excitation.period();
         let law = PtoLaw::Ramp { c0, c1, duration };
-        let integrator = study_integrator(equation, excitation, &law.into(), opts.rtol, opts.atol);
+        let integrator = study_integrator(equation, excitation, opts.rtol, opts.atol);
         let cfg = RunConfig::new(duration, law)
             .with_initial_state(opts.y0)
             .with_integrator(integrator);

@@ -11,7 +11,6 @@ use crate::equations::{Equations, ModelKind};
 use crate::excitation::{Direction, Excitation, Harmonic};
 use crate::integrate::{IntegrateError, Observer, Outcome};
 use crate::model::{EquationOfMotion, PlatformMotion};
-use crate::pto::{Control, Pto, PtoLaw};
 use crate::simulate::{Integrator, OneCoordinate, RunConfig, run, study_integrator};
 use model_spec::Spec;
 
@@ -62,40 +61,13 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 fn the_taylor_method_is_picked_only_where_there_are_series() {
     let model = full();
     let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 5.0).unwrap();
-    let damper: Pto = PtoLaw::Constant(4000.0).into();
-    let pick =
-        |m: Option<&Equations>, pto: &Pto, tol: f64| study_integrator(m, &waves, pto, tol, tol);
-    assert!(matches!(pick(Some(&model), &damper, 1e-9), Integrator::Taylor(t) if t.rtol == 1e-9));
-    assert!(matches!(pick(None, &damper, 1e-9), Integrator::Dop853(_)));
+    let pick = |m: Option<&Equations>, tol: f64| study_integrator(m, &waves, tol, tol);
+    assert!(matches!(pick(Some(&model), 1e-9), Integrator::Taylor(t) if t.rtol == 1e-9));
+    assert!(matches!(pick(None, 1e-9), Integrator::Dop853(_)));
     let linear = Equations::new(&Spec::default_spec(), "default", ModelKind::Linear).unwrap();
-    assert!(matches!(
-        pick(Some(&linear), &damper, 1e-9),
-        Integrator::Dop853(_)
-    ));
-    let spring = Pto {
-        damping: PtoLaw::Constant(1000.0),
-        control: Control::SpringDamper { stiffness: 10.0 },
-    };
-    assert!(matches!(
-        pick(Some(&model), &spring, 1e-9),
-        Integrator::Taylor(_)
-    ));
-    let saturated = Pto {
-        damping: PtoLaw::Constant(1000.0),
-        control: Control::Saturated {
-            stiffness: 10.0,
-            max_torque: 50.0,
-        },
-    };
-    assert!(matches!(
-        pick(Some(&model), &saturated, 1e-9),
-        Integrator::Dop853(_)
-    ));
+    assert!(matches!(pick(Some(&linear), 1e-9), Integrator::Dop853(_)));
     // A tolerance the Taylor method refuses (≥ 1) stays with DOP853, which reports it.
-    assert!(matches!(
-        pick(Some(&model), &damper, 2.0),
-        Integrator::Dop853(_)
-    ));
+    assert!(matches!(pick(Some(&model), 2.0), Integrator::Dop853(_)));
 }
 
 /// Steady regimes, 8° pitch: a rotating orbit (T = 5 s, c_PTO 4000: mean power 4e-10

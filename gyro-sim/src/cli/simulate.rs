@@ -220,7 +220,6 @@ fn refuse_taylor_on_trees(integrator: &Integrator, read: &ReadSpec) -> Result<()
 fn refuse_taylor_without_series(
     integrator: &Integrator,
     equations: &Equations,
-    pto: &Pto,
 ) -> Result<(), CliError> {
     if !matches!(integrator, Integrator::Taylor(_)) {
         return Ok(());
@@ -232,14 +231,6 @@ fn refuse_taylor_without_series(
              model {} ({})",
             equations.name(),
             equations.flavour_name()
-        )));
-    }
-    if !gyro_engine::pto::series::has_series(pto) {
-        return Err(CliError::Usage(format!(
-            "--integrator taylor: expected a PTO law with a Taylor series (damper, \
-             spring-damper, coulomb, latching, declutching or mppt; use dop853 for the \
-             saturated and rated laws, which switch at their limits), found law {}",
-            pto.control.name()
         )));
     }
     Ok(())
@@ -447,7 +438,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: ReadSpec) -> Result<Plan, CliEr
         pto.law(&loaded.gimbal, duration),
         control.or(Control::from_spec(loaded.gimbal.control.as_ref())),
     );
-    refuse_taylor_without_series(&integrator, &loaded.equations, &pto)?;
+    refuse_taylor_without_series(&integrator, &loaded.equations)?;
     let run = RunConfig {
         t0: 0.0,
         t_end: duration,
