@@ -843,6 +843,23 @@ pub struct Summary {
     /// For a hull with BEM data: where the waves' work went (docs/hydro.md §6).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy: Option<EnergySummary>,
+    /// For a hull with BEM data: the single-mode bound of each free rotation and the
+    /// share of it the PTOs took (docs/pto.md §2).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode_bounds: Option<Vec<ModeBound>>,
+}
+
+/// Budal and Falnes' single-mode bound `Σ |X a|²/(8B)` of one free rotation of a hull
+/// over the run's wave components, and the share of it the run's PTOs absorbed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModeBound {
+    /// `roll`, `pitch` or `yaw`.
+    pub rotation: &'static str,
+    /// The bound, W (null where the data's damping is not positive).
+    pub bound_w: Option<f64>,
+    /// The PTOs' total mean power over the bound (null with no bound or a zero one: a
+    /// rotation the waves do not excite).
+    pub fraction: Option<f64>,
 }
 
 /// The energy balance of a hull run ([`crate::hull::energy`]): the excitation's work =

@@ -260,6 +260,18 @@ fn pto_power_never_exceeds_the_single_mode_bound() {
             .unwrap();
         let (_, b) = pitch.radiation_at(omega).unwrap();
         let bound = (x.norm() * a).powi(2) / (8.0 * b);
+        // The wave field's own bound (what `simulate --json` reports) is this one.
+        let field = WaveField::new(&Sea::regular(2.0 * a, t, 0.0), &hydro).unwrap();
+        let pitch_index = hydro
+            .rotations
+            .iter()
+            .position(|r| r.rotation == Rotation::Pitch)
+            .unwrap();
+        let reported = field.single_mode_bounds(&hydro)[pitch_index].unwrap();
+        assert!(
+            (reported - bound).abs() <= 1e-12 * bound,
+            "{reported} vs {bound}"
+        );
         let mut best = 0.0f64;
         for c in [1e3, 4750.0, 2e4, 5e4, 1e5] {
             let v = MeanPower {

@@ -283,6 +283,32 @@ fn the_json_energy_balance_closes() {
     }
     let total: f64 = joints.iter().map(|j| j["pto_j"].as_f64().unwrap()).sum();
     assert!((total - f("pto_j")).abs() < 1e-9 * total);
+    // Each joint's PTO metrics: its mean power the one its power meter measured (another
+    // quadrature), the chosen joint's as the run's.
+    for c in coordinates.iter().filter(|c| c["pto"].is_object()) {
+        let m = &c["pto"]["metrics"];
+        let (mean, metered) = (
+            m["mean_power_w"].as_f64().unwrap(),
+            c["pto"]["mean_power_w"].as_f64().unwrap(),
+        );
+        assert!((mean - metered).abs() <= 1e-5 * metered, "{m}");
+        assert_eq!(m["law"], "damper");
+        assert!(m["peak_power_w"].as_f64().unwrap() > mean);
+        assert_eq!(m["reactive_fraction"].as_f64(), Some(0.0));
+    }
+    let chosen = coordinates
+        .iter()
+        .find(|c| c["name"] == "gimbal_a")
+        .unwrap();
+    assert_eq!(v["pto_metrics"], chosen["pto"]["metrics"], "{v}");
+    // The single-mode bounds of roll and pitch, and the share the PTOs took: below 1
+    // (Budal and Falnes; docs/pto.md §2).
+    let bounds = v["mode_bounds"].as_array().unwrap();
+    let pitch = bounds.iter().find(|b| b["rotation"] == "pitch").unwrap();
+    let bound = pitch["bound_w"].as_f64().unwrap();
+    let absorbed = v["mean_power_w"].as_f64().unwrap();
+    assert!(absorbed < bound, "{pitch}");
+    assert!((pitch["fraction"].as_f64().unwrap() - absorbed / bound).abs() < 1e-12);
 }
 
 #[test]

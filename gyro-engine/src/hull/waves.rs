@@ -293,6 +293,29 @@ impl WaveField {
         self
     }
 
+    /// Budal and Falnes' single-mode bound of each free rotation of `hydro` (its
+    /// order): `Σ_j |X_r(ω_j) a_j|² / (8 B_r(ω_j))` over the components, W — what a body
+    /// absorbing through that rotation alone can take from a regular wave at most, and,
+    /// for a sea of several components, the sum of the components' bounds (a linear
+    /// response's mean power is the sum of its components'). None for a rotation whose
+    /// damping is not positive at some component's frequency.
+    pub fn single_mode_bounds(&self, hydro: &HullHydro) -> Vec<Option<f64>> {
+        hydro
+            .rotations
+            .iter()
+            .zip(&self.moment)
+            .map(|(r, moments)| {
+                self.omega
+                    .iter()
+                    .zip(moments)
+                    .try_fold(0.0, |sum, (&w, x)| {
+                        let (_, b) = r.radiation_at(w)?;
+                        (b > 0.0).then(|| sum + x.norm_sqr() / (8.0 * b))
+                    })
+            })
+            .collect()
+    }
+
     /// The number of free rotations it excites.
     pub fn rotations(&self) -> usize {
         self.moment.len()

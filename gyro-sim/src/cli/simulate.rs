@@ -677,6 +677,7 @@ fn summary(plan: &Plan, r: &Report) -> Summary {
         coordinates: None,
         max_reaction_nm: None,
         energy: None,
+        mode_bounds: None,
         pto_metrics: Some(r.metrics),
     }
 }

@@ -21,9 +21,9 @@ pub(super) const SMALL_STATES: usize = 16;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
-use gyro_engine::output::{EnergySummary, ExcitationSummary, FinalState, Summary};
+use gyro_engine::output::{EnergySummary, ExcitationSummary, FinalState, ModeBound, Summary};
 use gyro_engine::provenance::Provenance;
-use gyro_engine::pto::{self, PtoLaw};
+use gyro_engine::pto::{self, PtoLaw, PtoMeter};
 use gyro_engine::simulate::tree::TreeRunError;
 use gyro_engine::simulate::{Integrator, PowerMeter, Sample};
 use gyro_plot::plot::PlotLabels;
@@ -215,6 +215,8 @@ struct HullReport {
     end_y: Vec<f64>,
     stats: gyro_engine::integrate::Stats,
     meters: Vec<PowerMeter>,
+    /// Each joint's PTO metrics (as `meters`).
+    metrics: Vec<PtoMeter>,
     max_total_w: f64,
     flavour: &'static str,
     written: Written,
@@ -346,6 +348,15 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         .enumerate()
         .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
         .collect();
+    let mut metrics: Vec<PtoMeter> = p
+        .coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| PtoMeter::on_coordinate(p.pto[k].into(), i, N + i))
+        })
+        .collect();
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
     let mut scratch = Vec::new();
     let mut max_total_w = push_powers::<N>(p, 0.0, &cfg.y0, &mut scratch);
@@ -369,7 +380,12 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         &p.hydro,
         &p.waves,
         &cfg,
-        &mut (&mut meters, &mut each_step, &mut grid, &mut energy),
+        &mut (
+            &mut (&mut meters, &mut metrics),
+            &mut each_step,
+            &mut grid,
+            &mut energy,
+        ),
     );
     progress.finish();
     let end = result.map_err(|e| match e {
@@ -386,6 +402,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         end_y: end.y.to_vec(),
         stats: end.stats,
         meters,
+        metrics,
         max_total_w,
         flavour: model.flavour_name(),
         written,
@@ -441,8 +458,13 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
     let n = p.coordinates.len();
     let k = p.chosen;
     let ends = (&r.end_y[..n], &r.end_y[n..]);
-    let coordinates =
-        coordinate_summaries(&p.coordinates, &p.pto, (&r.meters, None), ends, p.duration);
+    let coordinates = coordinate_summaries(
+        &p.coordinates,
+        &p.pto,
+        (&r.meters, Some(&r.metrics)),
+        ends,
+        p.duration,
+    );
     let chosen_law = p.coordinates[k].pto.map(|j| p.pto[j]);
     Summary {
         model: p.model.name(),
@@ -488,8 +510,28 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
                 .collect();
             EnergySummary::new(a, &names)
         }),
-        pto_metrics: None,
+        pto_metrics: p.coordinates[k].pto.map(|j| r.metrics[j].metrics()),
+        mode_bounds: Some(mode_bounds(
+            p,
+            r.meters.iter().map(PowerMeter::mean_w).sum(),
+        )),
     }
+}
+
+/// Each free rotation's single-mode bound over the run's waves, and the share of it the
+/// PTOs' total mean power `absorbed_w` is.
+fn mode_bounds(p: &HullPlan, absorbed_w: f64) -> Vec<ModeBound> {
+    let bounds = p.waves.single_mode_bounds(&p.hydro);
+    p.hydro
+        .rotations
+        .iter()
+        .zip(bounds)
+        .map(|(r, bound_w)| ModeBound {
+            rotation: r.rotation.name(),
+            bound_w,
+            fraction: bound_w.filter(|&b| b > 0.0).map(|b| absorbed_w / b),
+        })
+        .collect()
 }
 
 fn human(p: &HullPlan, s: &Summary) -> String {
@@ -527,7 +569,20 @@ fn human(p: &HullPlan, s: &Summary) -> String {
     if let Some(e) = &s.energy {
         lines.push(energy_line(e));
     }
+    lines.extend(s.mode_bounds.iter().flatten().filter_map(bound_line));
     lines.join("\n")
+}
+
+/// One rotation's single-mode bound and the share of it absorbed, in one line (none for a
+/// rotation the waves do not excite).
+fn bound_line(b: &ModeBound) -> Option<String> {
+    let (bound, fraction) = (b.bound_w?, b.fraction?);
+    Some(format!(
+        "  bound       {} |X a|²/(8B) {} kW: the PTOs took {:.1} %",
+        b.rotation,
+        short(bound / 1e3),
+        100.0 * fraction
+    ))
 }
 
 /// The balance in one line, MJ: excitation = radiated + hull + PTO + friction + Δh +

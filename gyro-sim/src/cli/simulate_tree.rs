@@ -747,6 +747,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
         coordinates: Some(coordinates),
         max_reaction_nm: Some(r.max_reaction_nm),
         energy: None,
+        mode_bounds: None,
         pto_metrics: p.coordinates[k].pto.map(|j| r.metrics[j].metrics()),
     }
 }
