@@ -55,6 +55,7 @@ fn bench(c: &mut Criterion) {
         t_end: 3600.0,
         y0: vec![0.0; 8],
         pto: vec![PtoLaw::Constant(4750.0); 2],
+        control: Vec::new(),
         locked: vec![],
         integrator: Integrator::dop853(1e-9, 1e-9),
     };

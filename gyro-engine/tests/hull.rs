@@ -55,6 +55,7 @@ fn run<D: Dynamics<N>, const N: usize>(
         t_end: duration,
         y0,
         pto: vec![],
+        control: Vec::new(),
         locked: vec![0.0, 0.0],
         integrator: Integrator::dop853(1e-9, 1e-9),
     };
@@ -222,6 +223,7 @@ impl gyro_engine::model::TreeVisitor for MeanPower<'_> {
             t_end: self.duration,
             y0: vec![0.0; 2 * N],
             pto: vec![PtoLaw::Constant(self.c_pto); ptos],
+            control: Vec::new(),
             locked: vec![],
             integrator: Integrator::dop853(1e-9, 1e-9),
         };

@@ -616,3 +616,70 @@ fn power_map_refuses_the_other_kinds_axis() {
         usage(&o, words);
     }
 }
+
+/// A torque law on a hull's joints (here a spring–damper, k = 3,000 N m/rad, and a rated
+/// PTO, 5 kW): the energy balance still closes (its PTO work is each law's −τ q̇, the
+/// spring's stored and returned part included) and each joint's metrics carry the law.
+#[test]
+fn the_energy_balance_closes_under_a_torque_law() {
+    for (law, name) in [
+        (
+            &["--pto-law", "spring-damper", "--k-pto", "3000"][..],
+            "spring-damper",
+        ),
+        (&["--pto-law", "rated", "--max-power", "5000"][..], "rated"),
+    ] {
+        let mut args = vec![
+            "simulate",
+            "--spec",
+            &iswec(),
+            "--waves",
+            "regular",
+            "--wave-height",
+            "1",
+            "--period",
+            "6",
+            "--duration",
+            "120",
+            "--c-pto",
+            "4750",
+            "--json",
+            "-q",
+        ]
+        .into_iter()
+        .map(str::to_owned)
+        .collect::<Vec<_>>();
+        args.extend(law.iter().map(|a| a.to_string()));
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&refs);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+        let e = &v["energy"];
+        let exc = e["excitation_j"].as_f64().unwrap();
+        let residual = e["residual_j"].as_f64().unwrap();
+        assert!(residual.abs() <= 1e-4 * exc, "{name}: {e}");
+        for c in v["coordinates"].as_array().unwrap() {
+            let Some(pto) = c["pto"].as_object() else {
+                continue;
+            };
+            assert_eq!(pto["metrics"]["law"], name);
+            let j = e["joints"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|j| j["name"] == c["name"])
+                .unwrap();
+            let (work, metered) = (
+                j["pto_j"].as_f64().unwrap(),
+                pto["energy_j"].as_f64().unwrap(),
+            );
+            assert!(
+                (work - metered).abs() <= 1e-5 * metered.abs(),
+                "{name}: {work} vs {metered}"
+            );
+            if name == "rated" {
+                assert!(pto["metrics"]["peak_power_w"].as_f64().unwrap() <= 5000.0 * (1.0 + 1e-12));
+            }
+        }
+    }
+}

@@ -331,47 +331,68 @@ fn bad_law_flags_exit_2_naming_the_flag() {
         "--spec",
         s(&workspace_file("model-spec/specs/twin-gyro.toml")),
         "--pto-law",
-        "damper",
+        "latching",
+        "--latch-hold",
+        "0.3",
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(
         o.stderr
-            .contains("--pto-law: expected a single-gimbal spec"),
+            .contains("--pto-law: expected a law the joints of a spec of several coordinates take")
+            && o.stderr.contains("found law latching"),
         "{}",
         o.stderr
     );
 }
 
+/// A tree's joints report their metrics, under the damper and a torque law (`--pto-law`
+/// for every joint): each joint's mean power as its meter measured it (another
+/// quadrature), the saturated law's torque at its limit and never past it.
 #[test]
 fn a_tree_run_reports_each_joints_metrics() {
     let spec = workspace_file("model-spec/specs/twin-gyro.toml");
-    let o = run(&[
-        "simulate",
-        "--spec",
-        s(&spec),
-        "--duration",
-        "20",
-        "--period",
-        "5",
-        "--c-pto",
-        "4000",
-        "--json",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
-    let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
-    let mut with_pto = 0;
-    for c in v["coordinates"].as_array().unwrap() {
-        let Some(pto) = c["pto"].as_object() else {
-            continue;
-        };
-        with_pto += 1;
-        let (metric, meter) = (
-            pto["metrics"]["mean_power_w"].as_f64().unwrap(),
-            pto["mean_power_w"].as_f64().unwrap(),
-        );
-        assert!((metric / meter - 1.0).abs() < 1e-6, "{c}");
-        assert_eq!(pto["metrics"]["law"], "damper");
+    for (law, name) in [
+        (&[][..], "damper"),
+        (
+            &["--pto-law", "saturated", "--max-torque", "800"][..],
+            "saturated",
+        ),
+    ] {
+        let mut args = vec![
+            "simulate",
+            "--spec",
+            s(&spec),
+            "--duration",
+            "20",
+            "--period",
+            "5",
+            "--c-pto",
+            "4000",
+            "--json",
+        ];
+        args.extend_from_slice(law);
+        let o = run(&args);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
+        let mut with_pto = 0;
+        for c in v["coordinates"].as_array().unwrap() {
+            let Some(pto) = c["pto"].as_object() else {
+                continue;
+            };
+            with_pto += 1;
+            let m = &pto["metrics"];
+            let (metric, meter) = (
+                m["mean_power_w"].as_f64().unwrap(),
+                pto["mean_power_w"].as_f64().unwrap(),
+            );
+            assert!((metric / meter - 1.0).abs() < 1e-6, "{c}");
+            assert_eq!(m["law"], name);
+            if name == "saturated" {
+                let peak = m["peak_torque_nm"].as_f64().unwrap();
+                assert!(peak <= 800.0 && peak > 799.0, "{m}");
+            }
+        }
+        assert_eq!(with_pto, 2);
+        assert_eq!(v["pto_metrics"]["law"], name);
     }
-    assert_eq!(with_pto, 2);
-    assert_eq!(v["pto_metrics"]["law"], "damper");
 }

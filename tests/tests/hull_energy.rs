@@ -93,6 +93,7 @@ fn the_energy_of_a_1000_s_run_balances() {
         t_end: duration,
         y0: vec![0.0; 2 * N],
         pto: vec![PtoLaw::Constant(4750.0); 2],
+        control: Vec::new(),
         locked: vec![],
         integrator: Integrator::dop853(1e-10, 1e-10),
     };

@@ -229,6 +229,7 @@ impl TreeVisitor for SmallRun<'_> {
             t_end: 20.0,
             y0: [0.0; S],
             pto: vec![PtoLaw::Constant(4000.0); ptos],
+            control: Vec::new(),
             wave: WaveMoments {
                 amplitude: vec![self.wave; waves],
                 period: 6.0,

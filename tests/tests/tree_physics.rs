@@ -60,6 +60,7 @@ impl TreeVisitor for Run<'_> {
             t_end: self.t_end,
             y0: std::array::from_fn(|i| self.y0[i]),
             pto: vec![PtoLaw::Constant(self.c_pto); ptos],
+            control: Vec::new(),
             wave: self.wave.clone(),
             locked: vec![0.0; locked],
             integrator: Integrator::Dop853(Options::with_tolerances(self.rtol, self.rtol)),

@@ -67,6 +67,7 @@ where
             t_end: cfg.t_end,
             y0,
             pto: vec![damping; joints],
+            control: Vec::new(),
             locked: self.locked.clone(),
             integrator: cfg.integrator,
         };

@@ -33,7 +33,7 @@ use super::waves::WaveField;
 use crate::analysis::power::gauss_legendre_8_nodes;
 use crate::integrate::{Observer, Step};
 use crate::model::{Dynamics, Loads, PlatformMotion};
-use crate::pto::PtoLaw;
+use crate::pto::{Control, Pto, PtoLaw};
 use crate::simulate::tree::MAX_LOADS;
 
 /// Where a run's energy went, J (module doc).
@@ -115,6 +115,7 @@ pub struct BalanceMeter<'a, D: ?Sized, const N: usize, const P: usize> {
     hydro: &'a HullHydro,
     waves: &'a WaveField,
     pto: &'a [PtoLaw],
+    control: &'a [Control],
     locked: &'a [f64],
     losses: Losses,
     start: Option<(f64, [f64; P])>,
@@ -160,6 +161,7 @@ impl<'a, D: Dynamics<N> + ?Sized, const N: usize, const P: usize> BalanceMeter<'
             hydro,
             waves,
             pto: &cfg.pto,
+            control: &cfg.control,
             locked: &cfg.locked,
             losses,
             start: None,
@@ -188,8 +190,15 @@ impl<'a, D: Dynamics<N> + ?Sized, const N: usize, const P: usize> BalanceMeter<'
             self.works.hull_damping += weight * self.losses.hull_damping[r] * rate * rate;
         }
         for (k, law) in self.pto.iter().enumerate() {
-            let rate2 = y[N + nr + k].powi(2);
-            self.works.pto[k] += weight * law.c_pto(t) * rate2;
+            let rate = y[N + nr + k];
+            let rate2 = rate.powi(2);
+            let power = match self.control.get(k) {
+                Some(&control) if control != Control::Damper => {
+                    Pto::new(*law, control).power(t, y[nr + k], rate)
+                }
+                _ => law.c_pto(t) * rate2,
+            };
+            self.works.pto[k] += weight * power;
             self.works.friction[k] += weight * self.losses.friction[k] * rate2;
         }
     }

@@ -17,8 +17,10 @@ use super::HullHydro;
 use super::waves::WaveField;
 use crate::integrate::{Observer, Options, Outcome, Solver, System};
 use crate::model::{Dynamics, Loads, PlatformMotion};
-use crate::pto::PtoLaw;
+use crate::pto::law::joint_dampings;
+use crate::pto::{Control, PtoLaw};
 use crate::simulate::Integrator;
+use crate::simulate::tree::check_controls;
 use crate::simulate::tree::{MAX_LOADS, TreeRunError};
 
 /// The size of a hull run's state: 2N coordinates and rates plus up to P − 2N radiation
@@ -36,6 +38,8 @@ pub struct HullRunConfig {
     pub y0: Vec<f64>,
     /// The PTO law of each joint with a PTO.
     pub pto: Vec<PtoLaw>,
+    /// Each PTO's torque law (as `pto`; empty: every PTO the damper). No switching law.
+    pub control: Vec<Control>,
     /// The angles of the locked joints, rad.
     pub locked: Vec<f64>,
     /// The integrator.
@@ -52,6 +56,8 @@ pub struct HullRhs<'a, D: ?Sized, const N: usize> {
     pub waves: &'a WaveField,
     /// PTO laws.
     pub pto: &'a [PtoLaw],
+    /// Their torque laws (empty: the damper).
+    pub control: &'a [Control],
     /// Locked angles.
     pub locked: &'a [f64],
 }
@@ -67,7 +73,7 @@ impl<D: Dynamics<N> + ?Sized, const N: usize> HullRhs<'_, D, N> {
         dx: &mut [f64],
     ) -> ([f64; N], [f64; MAX_LOADS], f64) {
         let q: [f64; N] = std::array::from_fn(|i| y[i]);
-        let q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
+        let mut q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
         let mut wave = [0.0; MAX_LOADS];
         let nr = self.hydro.rotations.len();
         let eta = self.waves.at(t, &mut wave[..nr]);
@@ -83,9 +89,9 @@ impl<D: Dynamics<N> + ?Sized, const N: usize> HullRhs<'_, D, N> {
             off += n;
         }
         let mut c = [0.0; MAX_LOADS];
-        for (c, law) in c.iter_mut().zip(self.pto) {
-            *c = law.c_pto(t);
-        }
+        // After the radiation, which takes the hull's own rates (a joint's nudge at rest
+        // touches no free rotation).
+        joint_dampings(self.pto, self.control, t, &q, &mut q_dot, &mut c);
         let loads = Loads {
             c_pto: &c[..self.pto.len()],
             wave: &wave[..nr],
@@ -147,6 +153,7 @@ where
             waves.rotations()
         )));
     }
+    check_controls(&cfg.pto, &cfg.control)?;
     let mut y0 = [0.0; P];
     y0[..2 * N].copy_from_slice(&cfg.y0);
     let mut rhs = HullRhs::<D, N> {
@@ -154,6 +161,7 @@ where
         hydro,
         waves,
         pto: &cfg.pto,
+        control: &cfg.control,
         locked: &cfg.locked,
     };
     let mut solver = scaled(cfg.integrator, used, P);

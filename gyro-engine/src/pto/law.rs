@@ -272,6 +272,52 @@ impl Pto {
     }
 }
 
+/// The damping inputs of a multi-body run's PTOs at `(t, q, q̇)` into `c` (one per law):
+/// each joint's c_PTO(t), or for a joint with a torque law (`controls[k]`, the damper when
+/// `controls` is empty) its equivalent damping `c_eq = −τ/q̇` — exact as for one
+/// coordinate, the equations taking each PTO as `c q̇` (docs/pto.md §1.6). The joints
+/// are the last `laws.len()` coordinates. At rest (q̇ = 0) with a torque, q̇ is set to
+/// 1e-150 so that `c q̇` still carries τ; what else q̇ enters changes by 1e-150 relative
+/// to it, far below rounding.
+pub fn joint_dampings<const N: usize>(
+    laws: &[super::PtoLaw],
+    controls: &[Control],
+    t: f64,
+    q: &[f64; N],
+    q_dot: &mut [f64; N],
+    c: &mut [f64],
+) {
+    let first = N - laws.len();
+    for (k, (c, law)) in c.iter_mut().zip(laws).enumerate() {
+        let control = controls.get(k).copied().unwrap_or_default();
+        if control == Control::Damper {
+            *c = law.c_pto(t);
+            continue;
+        }
+        let i = first + k;
+        let tau = Pto::new(*law, control).torque(t, q[i], q_dot[i]);
+        if tau == 0.0 {
+            *c = 0.0;
+            continue;
+        }
+        if q_dot[i] == 0.0 {
+            q_dot[i] = AT_REST;
+        }
+        *c = -tau / q_dot[i];
+    }
+}
+
+/// The rate a joint at rest is given so that a torque law's equivalent damping carries
+/// its torque ([`joint_dampings`]).
+const AT_REST: f64 = 1e-150;
+
+/// Whether a multi-body run can take `control` on a joint: every law but the switching
+/// ones (latching, declutching, MPPT), whose events [`crate::simulate::run_switched`]
+/// locates for one coordinate only.
+pub fn runs_on_joints(control: &Control) -> bool {
+    !control.is_switching() && !matches!(control, Control::Mppt { .. })
+}
+
 /// ε̈ of `model` with the PTO torque `tau` (N m) in place of its damping input: the model
 /// at the equivalent damping `c_eq = −τ / ε̇`, exact because the equations are affine in
 /// c_PTO and take it as `c_PTO ε̇` (the product `ε̇ · c_eq` rounds to `−τ` within an ulp,

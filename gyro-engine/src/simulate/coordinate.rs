@@ -100,6 +100,7 @@ where
             t_end: cfg.t_end,
             y0,
             pto: vec![damping; self.ptos],
+            control: Vec::new(),
             wave: WaveMoments {
                 amplitude: self.wave_amplitude.clone(),
                 period: excitation.forcing_period(cfg.t0),

@@ -14,7 +14,8 @@ use super::Integrator;
 use crate::excitation::Excitation;
 use crate::integrate::{IntegrateError, Observer, Outcome, Solver, System};
 use crate::model::{Dynamics, Loads};
-use crate::pto::PtoLaw;
+use crate::pto::law::joint_dampings;
+use crate::pto::{Control, PtoLaw};
 
 /// A harmonic wave moment on each free platform rotation, `M_r(t) = A_r cos(2π t / T)`
 /// (N m), in free-rotation order (the hydrodynamics of a hull replace this with BEM data).
@@ -52,12 +53,48 @@ pub struct TreeRunConfig<const S: usize> {
     pub y0: [f64; S],
     /// The PTO damping law of each joint with a PTO, in coordinate order.
     pub pto: Vec<PtoLaw>,
+    /// Each PTO's torque law (as `pto`; empty: every PTO the damper). No switching law
+    /// ([`crate::pto::law::runs_on_joints`]).
+    pub control: Vec<Control>,
     /// The wave moments on the free rotations.
     pub wave: WaveMoments,
     /// The angles of the locked joints, rad.
     pub locked: Vec<f64>,
     /// The integrator and its settings.
     pub integrator: Integrator,
+}
+
+impl<const S: usize> TreeRunConfig<S> {
+    /// The run's loads, borrowed.
+    pub fn loads(&self) -> TreeRunConfigLoads<'_> {
+        TreeRunConfigLoads {
+            pto: &self.pto,
+            control: &self.control,
+            wave: &self.wave,
+            locked: &self.locked,
+        }
+    }
+}
+
+/// The torque laws of a multi-body run's PTOs checked: none, or one per PTO, none of them
+/// switching.
+pub fn check_controls(pto: &[PtoLaw], control: &[Control]) -> Result<(), TreeRunError> {
+    if !control.is_empty() && control.len() != pto.len() {
+        return Err(TreeRunError::Loads(format!(
+            "expected a torque law per PTO ({}), found {}",
+            pto.len(),
+            control.len()
+        )));
+    }
+    match control.iter().find(|c| !crate::pto::law::runs_on_joints(c)) {
+        Some(c) => Err(TreeRunError::Loads(format!(
+            "the {} PTO law switches at events, which only one-coordinate runs locate; a \
+             multi-body run's joints take the damper, spring-damper, saturated, rated or \
+             coulomb laws",
+            c.name()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Loads hold at most this many PTOs and wave moments (the stack buffers of the
@@ -79,6 +116,8 @@ pub struct TreeRhs<'a, D: ?Sized, E: ?Sized, const N: usize> {
 pub struct TreeRunConfigLoads<'a> {
     /// PTO laws, one per joint with a PTO.
     pub pto: &'a [PtoLaw],
+    /// Their torque laws (empty: the damper).
+    pub control: &'a [Control],
     /// Wave moments.
     pub wave: &'a WaveMoments,
     /// Locked angles.
@@ -90,12 +129,10 @@ impl<D: Dynamics<N> + ?Sized, E: Excitation + ?Sized, const N: usize> TreeRhs<'_
     #[inline(always)]
     pub fn accelerations<const S: usize>(&self, t: f64, y: &[f64; S]) -> [f64; N] {
         let q: [f64; N] = std::array::from_fn(|i| y[i]);
-        let q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
+        let mut q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
         let motion = self.excitation.motion(t);
         let mut c = [0.0; MAX_LOADS];
-        for (c, law) in c.iter_mut().zip(self.cfg.pto) {
-            *c = law.c_pto(t);
-        }
+        joint_dampings(self.cfg.pto, self.cfg.control, t, &q, &mut q_dot, &mut c);
         let mut w = [0.0; MAX_LOADS];
         let nw = self.cfg.wave.amplitude.len();
         self.cfg.wave.at(t, &mut w[..nw]);
@@ -152,11 +189,8 @@ where
             cfg.wave.amplitude.len()
         )));
     }
-    let loads = TreeRunConfigLoads {
-        pto: &cfg.pto,
-        wave: &cfg.wave,
-        locked: &cfg.locked,
-    };
+    check_controls(&cfg.pto, &cfg.control)?;
+    let loads = cfg.loads();
     let mut rhs = TreeRhs {
         model,
         excitation,
@@ -179,11 +213,7 @@ where
     D: Dynamics<N> + ?Sized,
     E: Excitation + ?Sized,
 {
-    let loads = TreeRunConfigLoads {
-        pto: &cfg.pto,
-        wave: &cfg.wave,
-        locked: &cfg.locked,
-    };
+    let loads = cfg.loads();
     let rhs = TreeRhs {
         model,
         excitation,
@@ -191,8 +221,9 @@ where
     };
     let q_ddot = rhs.accelerations(t, y);
     let q: [f64; N] = std::array::from_fn(|i| y[i]);
-    let q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
-    let c: Vec<f64> = cfg.pto.iter().map(|l| l.c_pto(t)).collect();
+    let mut q_dot: [f64; N] = std::array::from_fn(|i| y[N + i]);
+    let mut c = vec![0.0; cfg.pto.len()];
+    joint_dampings(&cfg.pto, &cfg.control, t, &q, &mut q_dot, &mut c);
     let mut w = vec![0.0; cfg.wave.amplitude.len()];
     cfg.wave.at(t, &mut w);
     let loads = Loads {
@@ -201,4 +232,101 @@ where
         locked: &cfg.locked,
     };
     model.reaction(&q, &q_dot, &q_ddot, &excitation.motion(t), &loads)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::equations::{Equations, ModelKind};
+    use crate::excitation::Harmonic;
+    use crate::integrate::{GridSampler, Options};
+    use crate::pto::Pto;
+    use crate::simulate::{RunConfig, run};
+    use model_spec::Spec;
+    use std::ops::ControlFlow;
+
+    /// A torque law on a joint of a multi-body run (its equivalent damping, the joint
+    /// nudged off rest) is the law of the one-coordinate run: the default spec as a tree
+    /// of one joint (the hand-written rigid-body model) against its generated
+    /// one-coordinate equation, 20 s at 8° pitch from rest (the law acting at rest at
+    /// t = 0) and from ε = 0.3 rad: ε and ε̇ every 0.1 s within 1e-8, for a spring–damper
+    /// of each sign, a saturated and a rated law and Coulomb friction.
+    #[test]
+    fn a_law_on_a_joint_is_the_one_coordinate_law() {
+        let spec = Spec::default_spec();
+        let tree = crate::handwritten::TreeDynamics::<1>::new(&spec).unwrap();
+        let one = Equations::new(&spec, "default", ModelKind::Full).unwrap();
+        let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], 5.0).unwrap();
+        let options = Options::with_tolerances(1e-11, 1e-11);
+        let damping = PtoLaw::Constant(1500.0);
+        for control in [
+            Control::SpringDamper { stiffness: 900.0 },
+            Control::SpringDamper { stiffness: -150.0 },
+            Control::Saturated {
+                stiffness: 200.0,
+                max_torque: 400.0,
+            },
+            Control::Rated {
+                stiffness: 0.0,
+                max_power: 300.0,
+            },
+            Control::Coulomb {
+                torque: 150.0,
+                rate_scale: 0.05,
+            },
+        ] {
+            for y0 in [[0.0, 0.0], [0.3, 0.0]] {
+                let mut by_tree = Vec::new();
+                let cfg = TreeRunConfig::<2> {
+                    t0: 0.0,
+                    t_end: 20.0,
+                    y0,
+                    pto: vec![damping],
+                    control: vec![control],
+                    wave: WaveMoments::default(),
+                    locked: Vec::new(),
+                    integrator: Integrator::Dop853(options),
+                };
+                let mut grid = GridSampler::new(0.1, |_, y: [f64; 2]| {
+                    by_tree.push(y);
+                    ControlFlow::Continue(())
+                });
+                run_tree(&tree, &waves, &cfg, &mut grid).unwrap();
+                let mut by_one = Vec::new();
+                let cfg = RunConfig::new(20.0, Pto::new(damping, control))
+                    .with_initial_state(y0)
+                    .with_integrator(Integrator::Dop853(options));
+                let mut grid = GridSampler::new(0.1, |_, y: [f64; 2]| {
+                    by_one.push(y);
+                    ControlFlow::Continue(())
+                });
+                run(&one, &waves, &cfg, &mut grid).unwrap();
+                assert_eq!(by_tree.len(), by_one.len());
+                let d = by_tree
+                    .iter()
+                    .zip(&by_one)
+                    .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+                    .fold(0.0, f64::max);
+                assert!(d < 1e-8, "{control:?} from {y0:?}: {d:e}");
+                assert!(
+                    by_one.iter().any(|y| y[1].abs() > 0.05),
+                    "{control:?}: at rest"
+                );
+            }
+        }
+    }
+
+    /// A switching law, or a law count that is not the PTOs', is refused.
+    #[test]
+    fn switching_laws_are_refused_on_joints() {
+        let latching = Control::Latching {
+            hold: 1.0,
+            latched: false,
+        };
+        let e = check_controls(&[PtoLaw::Constant(1.0)], &[latching]).unwrap_err();
+        assert!(e.to_string().contains("latching"), "{e}");
+        let e = check_controls(&[PtoLaw::Constant(1.0)], &[Control::Damper; 2]).unwrap_err();
+        assert!(e.to_string().contains("a torque law per PTO"), "{e}");
+        assert!(check_controls(&[PtoLaw::Constant(1.0)], &[]).is_ok());
+    }
 }

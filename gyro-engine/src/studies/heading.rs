@@ -104,6 +104,7 @@ where
         t_end: opts.duration,
         y0: y0.to_vec(),
         pto: vec![PtoLaw::Constant(opts.c_pto); joints],
+        control: Vec::new(),
         locked: locked.to_vec(),
         integrator: Integrator::dop853(opts.rtol, opts.atol),
     };

@@ -155,7 +155,6 @@ pub struct Simulated {
 pub fn simulate(args: &SimulateArgs, keep: bool) -> Result<Simulated, CliError> {
     let checked = check_flags(args)?;
     let read = args.spec.read()?;
-    refuse_law_on_trees(args, &read)?;
     refuse_taylor_on_trees(&checked.integrator, &read)?;
     if super::simulate_hull::is_hull(&read.spec) {
         return super::simulate_hull::run(args, checked, read, keep);
@@ -234,32 +233,6 @@ fn refuse_taylor_without_series(
         )));
     }
     Ok(())
-}
-
-/// The torque laws run on one coordinate; a tree's or a hull's joints take the damper.
-fn refuse_law_on_trees(args: &SimulateArgs, read: &ReadSpec) -> Result<(), CliError> {
-    match args.pto_law.given() {
-        Some(flag) if !read.spec.is_single_gimbal() => Err(CliError::Usage(format!(
-            "{flag}: expected a single-gimbal spec (the torque laws run on one coordinate; \
-             a tree's joints take the damper, --c-pto), found {}, of several coordinates",
-            read.origin
-        ))),
-        Some(_) => Ok(()),
-        None if read.spec.is_single_gimbal() => Ok(()),
-        None => match read.spec.joint.iter().position(|j| j.control.is_some()) {
-            Some(i) => Err(CliError::Usage(format!(
-                "{}: joint[{i}].pto: expected no torque law on a spec of several coordinates \
-                 (the laws run on one coordinate; a tree's joints take the damper), found law \
-                 \"{}\"",
-                read.origin,
-                read.spec.joint[i]
-                    .control
-                    .as_ref()
-                    .map_or("", |c| c.law.name())
-            ))),
-            None => Ok(()),
-        },
-    }
 }
 
 /// Where a run's results go, and what the run wrote.

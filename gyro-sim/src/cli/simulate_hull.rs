@@ -23,11 +23,11 @@ use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
 use gyro_engine::output::{EnergySummary, ExcitationSummary, FinalState, ModeBound, Summary};
 use gyro_engine::provenance::Provenance;
-use gyro_engine::pto::{self, PtoLaw, PtoMeter};
+use gyro_engine::pto::{Control, PtoLaw, PtoMeter};
 use gyro_engine::simulate::tree::TreeRunError;
 use gyro_engine::simulate::{Integrator, PowerMeter, Sample};
 use gyro_plot::plot::PlotLabels;
-use model_spec::{CoordinateKind, Rotation, Spec};
+use model_spec::{Rotation, Spec};
 
 use super::CliError;
 use super::args::{ReadSpec, WaveArgs};
@@ -35,7 +35,8 @@ use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
 use super::simulate::{CheckedFlags, SimulateArgs, Simulated, integrator_text, run_failed, short};
 use super::simulate_tree::{
-    Coordinate, TreeSetup, coordinate_summaries, require_full, run_lines, visit_model,
+    Coordinate, TreeSetup, coordinate_summaries, joint_pto, joint_ptos, require_full, run_lines,
+    visit_model,
 };
 
 /// Whether a spec is a hull with BEM data.
@@ -119,6 +120,8 @@ struct HullPlan {
     chosen: usize,
     y0: Vec<f64>,
     pto: Vec<PtoLaw>,
+    /// Each PTO's torque law (as `pto`).
+    control: Vec<Control>,
     locked: Vec<f64>,
     losses: Losses,
     integrator: Integrator,
@@ -178,14 +181,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, 
         waves
     };
     let setup = TreeSetup::new(spec, &a.tree, [c.eps0, c.eps_dot0], false)?;
-    let pto = spec
-        .coordinates()
-        .iter()
-        .filter_map(|k| match k.kind {
-            CoordinateKind::Joint(j) => Some(c.pto.law(&spec.joint[j], c.duration)),
-            CoordinateKind::Rotation(_) => None,
-        })
-        .collect();
+    let (pto, control) = joint_ptos(read, &c)?;
     let y0 = setup.q0.iter().chain(&setup.q_dot0).copied().collect();
     Ok(HullPlan {
         spec_origin: read.origin.clone(),
@@ -198,6 +194,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<HullPlan, 
         chosen: setup.chosen,
         y0,
         pto,
+        control,
         locked: setup.locked,
         losses: Losses::of(spec),
         integrator: c.integrator,
@@ -313,7 +310,7 @@ fn push_powers<const N: usize>(p: &HullPlan, t: f64, y: &[f64], extra: &mut Vec<
     let mut total = 0.0;
     for (i, c) in p.coordinates.iter().enumerate() {
         if let Some(k) = c.pto {
-            let w = pto::power(p.pto[k].c_pto(t), y[N + i]);
+            let w = joint_pto(&p.pto, &p.control, k).power(t, y[i], y[N + i]);
             total += w;
             extra.push(w);
         }
@@ -332,6 +329,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         t_end: p.duration,
         y0: p.y0.clone(),
         pto: p.pto.clone(),
+        control: p.control.clone(),
         locked: p.locked.clone(),
         integrator: p.integrator,
     };
@@ -346,7 +344,10 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         .coordinates
         .iter()
         .enumerate()
-        .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| PowerMeter::for_coordinate(joint_pto(&p.pto, &p.control, k), i, N))
+        })
         .collect();
     let mut metrics: Vec<PtoMeter> = p
         .coordinates
@@ -354,7 +355,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         .enumerate()
         .filter_map(|(i, c)| {
             c.pto
-                .map(|k| PtoMeter::on_coordinate(p.pto[k].into(), i, N + i))
+                .map(|k| PtoMeter::on_coordinate(joint_pto(&p.pto, &p.control, k), i, N + i))
         })
         .collect();
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);

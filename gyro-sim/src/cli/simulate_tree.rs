@@ -17,7 +17,8 @@ use gyro_engine::excitation::Excitation;
 use gyro_engine::integrate::{GridSampler, Outcome, Solver, Step};
 use gyro_engine::model::{Dynamics, TreeVisitor};
 use gyro_engine::output::{CoordinateSummary, ExcitationSummary, FinalState, PtoSummary, Summary};
-use gyro_engine::pto::{self, PtoLaw};
+use gyro_engine::pto::law::runs_on_joints;
+use gyro_engine::pto::{Control, Pto, PtoLaw};
 use gyro_engine::simulate::tree::{
     TreeRunConfig, TreeRunError, WaveMoments, reaction_at, run_tree,
 };
@@ -29,6 +30,7 @@ use super::CliError;
 use super::args::{Named, PlatformMotionChoice, ReadSpec, TreeArgs, finite};
 use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
+use super::pto_law::ControlChoice;
 use super::simulate::{
     CheckedFlags, SimulateArgs, Simulated, excitation_text, integrator_text, run_failed, run_line,
     short,
@@ -71,6 +73,8 @@ struct TreePlan {
     q0: Vec<f64>,
     q_dot0: Vec<f64>,
     pto: Vec<PtoLaw>,
+    /// Each PTO's torque law (as `pto`).
+    control: Vec<Control>,
     wave: WaveMoments,
     locked: Vec<f64>,
     waves: PlatformMotionChoice,
@@ -206,14 +210,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<TreePlan, 
     };
     let harmonic = matches!(waves, PlatformMotionChoice::Harmonic(_));
     let setup = TreeSetup::new(spec, &a.tree, [c.eps0, c.eps_dot0], harmonic)?;
-    let pto = spec
-        .coordinates()
-        .iter()
-        .filter_map(|k| match k.kind {
-            CoordinateKind::Joint(j) => Some(c.pto.law(&spec.joint[j], c.duration)),
-            CoordinateKind::Rotation(_) => None,
-        })
-        .collect();
+    let (pto, control) = joint_ptos(read, &c)?;
     let period = match &waves {
         PlatformMotionChoice::Harmonic(h) => h.period(),
         PlatformMotionChoice::Chirp(c) => c.period_range().0,
@@ -235,6 +232,7 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<TreePlan, 
         q0,
         q_dot0,
         pto,
+        control,
         wave: WaveMoments {
             amplitude: wave_amplitude,
             period,
@@ -249,6 +247,52 @@ fn plan(a: &SimulateArgs, c: CheckedFlags, read: &ReadSpec) -> Result<TreePlan, 
         plot: a.plot.clone(),
         quiet: a.quiet,
     })
+}
+
+/// Each joint's PTO, in coordinate order: its damping (`--c-pto`, else the spec's) and
+/// its torque law (`--pto-law` for every joint, else each joint's own); a switching law,
+/// which only one-coordinate runs take, is a usage error naming the flag or the joint.
+pub(super) fn joint_ptos(
+    read: &ReadSpec,
+    c: &CheckedFlags,
+) -> Result<(Vec<PtoLaw>, Vec<Control>), CliError> {
+    let spec = &read.spec;
+    let joints: Vec<usize> = spec
+        .coordinates()
+        .iter()
+        .filter_map(|k| match k.kind {
+            CoordinateKind::Joint(j) => Some(j),
+            CoordinateKind::Rotation(_) => None,
+        })
+        .collect();
+    let mut controls = Vec::with_capacity(joints.len());
+    for &j in &joints {
+        let own = Control::from_spec(spec.joint[j].control.as_ref());
+        let control = c.control.or(own);
+        if !runs_on_joints(&control) {
+            let whose = match c.control {
+                ControlChoice::Given(_) => "--pto-law".to_owned(),
+                ControlChoice::FromSpec => format!("{}: joint[{j}].pto", read.origin),
+            };
+            return Err(CliError::Usage(format!(
+                "{whose}: expected a law the joints of a spec of several coordinates take \
+                 (damper, spring-damper, saturated, rated or coulomb; the switching laws run \
+                 on one coordinate), found law {}",
+                control.name()
+            )));
+        }
+        controls.push(control);
+    }
+    let laws = joints
+        .iter()
+        .map(|&j| c.pto.law(&spec.joint[j], c.duration))
+        .collect();
+    Ok((laws, controls))
+}
+
+/// PTO `k` of a plan: its damping and its torque law.
+pub(super) fn joint_pto(pto: &[PtoLaw], control: &[Control], k: usize) -> Pto {
+    Pto::new(pto[k], control[k])
 }
 
 fn coordinates_of(spec: &Spec) -> Vec<Coordinate> {
@@ -496,7 +540,7 @@ fn row<E: Excitation + ?Sized, const N: usize, const S: usize>(
     let mut total = 0.0;
     for (i, c) in p.coordinates.iter().enumerate() {
         if let Some(k) = c.pto {
-            let w = pto::power(p.pto[k].c_pto(t), y[N + i]);
+            let w = joint_pto(&p.pto, &p.control, k).power(t, y[i], y[N + i]);
             total += w;
             extra.push(w);
         }
@@ -517,7 +561,10 @@ fn total_power<const N: usize>(p: &TreePlan, t: f64, y: &[f64]) -> f64 {
     p.coordinates
         .iter()
         .enumerate()
-        .filter_map(|(i, c)| c.pto.map(|k| pto::power(p.pto[k].c_pto(t), y[N + i])))
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| joint_pto(&p.pto, &p.control, k).power(t, y[i], y[N + i]))
+        })
         .sum()
 }
 
@@ -538,6 +585,7 @@ where
         t_end: p.duration,
         y0: std::array::from_fn(|i| if i < N { p.q0[i] } else { p.q_dot0[i - N] }),
         pto: p.pto.clone(),
+        control: p.control.clone(),
         wave: p.wave.clone(),
         locked: p.locked.clone(),
         integrator: p.integrator,
@@ -553,15 +601,19 @@ where
         .coordinates
         .iter()
         .enumerate()
-        .filter_map(|(i, c)| c.pto.map(|k| PowerMeter::for_coordinate(p.pto[k], i, N)))
+        .filter_map(|(i, c)| {
+            c.pto
+                .map(|k| PowerMeter::for_coordinate(joint_pto(&p.pto, &p.control, k), i, N))
+        })
         .collect();
     let mut metrics: Vec<gyro_engine::pto::PtoMeter> = p
         .coordinates
         .iter()
         .enumerate()
         .filter_map(|(i, c)| {
+            let pto = |k| joint_pto(&p.pto, &p.control, k);
             c.pto
-                .map(|k| gyro_engine::pto::PtoMeter::on_coordinate(p.pto[k].into(), i, N + i))
+                .map(|k| gyro_engine::pto::PtoMeter::on_coordinate(pto(k), i, N + i))
         })
         .collect();
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
