@@ -105,6 +105,47 @@ fn the_hull_optimum_is_the_best_of_a_fine_simulate_grid() {
     }
 }
 
+/// Reactive control of the hull's units (issue 16: "with a spring, the resonance-tuned
+/// pair"): in regular waves of 0.1 m at T = 5 s, varying k_PTO with c_PTO finds a pair
+/// inside its bounds that takes more than the best damper alone (measured: 374 W at
+/// c = 5,772, k = 18,489 against 199 W at c = 16,009), and its optimum is a stationary
+/// point: ± 5 % of either variable lowers the power.
+#[test]
+fn reactive_control_beats_the_best_damper_on_a_hull() {
+    let base = [
+        "--waves",
+        "regular",
+        "--wave-height",
+        "0.1",
+        "--period",
+        "5",
+        "--transient-periods",
+        "20",
+        "--window-periods",
+        "8",
+        "--vary",
+        "c_pto:2000:60000",
+    ];
+    let damper = json(&base);
+    let mut args = base.to_vec();
+    args.extend(["--vary", "k_pto:-50000:50000"]);
+    let reactive = json(&args);
+    assert_eq!(damper["law"], "damper");
+    assert_eq!(reactive["law"], "spring-damper");
+    let (pd, pr) = (
+        damper["mean_power_w"].as_f64().unwrap(),
+        reactive["mean_power_w"].as_f64().unwrap(),
+    );
+    let k = reactive["optimum"][1].as_f64().unwrap();
+    assert!(pr > 1.2 * pd, "reactive {pr} W against the damper's {pd} W");
+    assert!(k.abs() > 1000.0 && k.abs() < 49_000.0, "k = {k}");
+    for r in reactive["robustness"].as_array().unwrap() {
+        for change in r["change"].as_array().unwrap() {
+            assert!(change.as_f64().unwrap() < 0.0, "{r}");
+        }
+    }
+}
+
 /// Short JONSWAP windows: 20 components, 5 + 5 peak periods.
 const SHORT: &[&str] = &[
     "--components",
@@ -267,7 +308,7 @@ fn bad_flag_combinations_on_a_hull_are_usage_errors() {
             "--pitch-deg",
             "a hull with BEM data",
         ),
-        (vec!["--vary", "k_pto:0:1000"], "--vary", "k_pto"),
+        (vec!["--vary", "spin_rate:100:200"], "--vary", "spin_rate"),
         (
             vec!["--objective", "margin", "--margin-delta", "10"],
             "--objective",
@@ -280,8 +321,20 @@ fn bad_flag_combinations_on_a_hull_are_usage_errors() {
         ),
         (
             vec!["--pto-law", "latching", "--latch-hold", "1"],
-            "--latch-hold",
-            "dampers",
+            "--pto-law",
+            "the switching laws run on one coordinate",
+        ),
+        (
+            vec![
+                "--pto-law",
+                "coulomb",
+                "--coulomb-torque",
+                "10",
+                "--vary",
+                "k_pto:0:10",
+            ],
+            "--vary k_pto",
+            "found law coulomb",
         ),
         (vec!["--hs-deg", "3"], "--hs-deg", "--hs, in m"),
         (vec!["--c-pto", "100"], "--c-pto", "--vary c_pto"),

@@ -103,6 +103,21 @@ impl EnergyMeter {
         }
     }
 
+    /// Adds the part of the step inside the window for the PTO `pto` (any torque law:
+    /// its power `−τ ε̇` at the quadrature's nodes of the dense output).
+    pub fn observe_pto<S: DenseStep + ?Sized>(&mut self, step: &S, pto: &crate::pto::Pto) {
+        let a = step.t_old().max(self.t_start);
+        let b = step.t_new().min(self.t_end);
+        if b > a {
+            let power = |t: f64| {
+                let y = step.dense(t);
+                pto.power(t, y[0], y[1])
+            };
+            self.energy += gauss_legendre_8(power, a, b);
+            self.covered += b - a;
+        }
+    }
+
     /// Energy absorbed in the window so far, J.
     pub fn energy(&self) -> f64 {
         self.energy

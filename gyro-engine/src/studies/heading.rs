@@ -23,7 +23,7 @@ use crate::hull::run::{HullRunConfig, run_hull};
 use crate::hull::waves::{Sea, WaveField};
 use crate::integrate::{ControlFlow, Step};
 use crate::model::Dynamics;
-use crate::pto::PtoLaw;
+use crate::pto::{Control, Pto, PtoLaw};
 use crate::simulate::tree::TreeRunError;
 use crate::simulate::{Integrator, OneCoordinate, RunConfig};
 
@@ -36,6 +36,8 @@ pub struct HeadingOptions {
     pub transient: f64,
     /// c_PTO of every joint, N m s/rad.
     pub c_pto: f64,
+    /// The torque law of every joint (no switching law: docs/pto.md §1.6).
+    pub control: Control,
     /// DOP853's relative tolerance.
     pub rtol: f64,
     /// DOP853's absolute tolerance.
@@ -104,16 +106,22 @@ where
         t_end: opts.duration,
         y0: y0.to_vec(),
         pto: vec![PtoLaw::Constant(opts.c_pto); joints],
-        control: Vec::new(),
+        control: vec![opts.control; joints],
         locked: locked.to_vec(),
         integrator: Integrator::dop853(opts.rtol, opts.atol),
     };
     let mut meters = vec![EnergyMeter::new(opts.transient, opts.duration); joints];
     let c = opts.c_pto;
+    let pto = Pto::new(PtoLaw::Constant(c), opts.control);
     let mut observe = |step: &Step<'_, P>| {
         for (k, m) in meters.iter_mut().enumerate() {
             let i = nr + k;
-            step.project([i, N + i], |s| m.observe(s, |_| c));
+            // The damper as before (its exact quadrature of c ε̇²), any other law by its power.
+            if pto.is_damper() {
+                step.project([i, N + i], |s| m.observe(s, |_| c));
+            } else {
+                step.project([i, N + i], |s| m.observe_pto(s, &pto));
+            }
         }
         ControlFlow::Continue(())
     };

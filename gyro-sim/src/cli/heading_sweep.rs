@@ -203,6 +203,7 @@ pub fn prepare(args: &HeadingSweepArgs) -> Result<Prepared, CliError> {
             duration,
             transient,
             c_pto,
+            control: gyro_engine::pto::Control::Damper,
             rtol,
             atol,
         },

@@ -480,7 +480,7 @@ fn sea(args: &OptimizeArgs) -> Result<Vec<SeaCase>, CliError> {
 /// The law's flags with a placeholder for each parameter a `--vary` sets (k_pto,
 /// latch_hold, declutch_time): its value is the variable's at every evaluation, so the law
 /// does not also ask for it.
-fn law_with_varied(law: &PtoLawArgs, bounds: &[Bound]) -> PtoLawArgs {
+pub(super) fn law_with_varied(law: &PtoLawArgs, bounds: &[Bound]) -> PtoLawArgs {
     let mut law = law.clone();
     let placeholder = |b: &Bound| {
         Some(Num {

@@ -11,19 +11,22 @@ use gyro_engine::hull::run::HULL_STATES;
 use gyro_engine::hull::waves::WaveField;
 use gyro_engine::model::{Dynamics, TreeVisitor};
 use gyro_engine::output::WavesSummary;
+use gyro_engine::pto::Control;
+use gyro_engine::pto::law::runs_on_joints;
 use gyro_engine::studies::optimize::hull::{HullCase, HullObjective, HullSea};
 use gyro_engine::studies::{Bound, OptimizeOptions, OptimizeReport, Variable, optimize};
 use gyro_plot::studies::Labels;
+use model_spec::CoordinateKind;
 use serde::Serialize;
 
 use super::CliError;
 use super::args::{Num, ReadSpec, TreeArgs, WaveArgs, first_given};
 use super::budget;
 use super::optimize::{
-    ObjectiveArg, OptimizeArgs, robustness_lines, search_flags, search_start, seed_records,
-    vary_bounds,
+    ObjectiveArg, OptimizeArgs, law_with_varied, robustness_lines, search_flags, search_start,
+    seed_records, vary_bounds,
 };
-use super::pto_law::LawArg;
+use super::pto_law::ControlChoice;
 use super::sea::{HullSeaCase, read_hull};
 use super::simulate::short;
 use super::simulate_hull::{SMALL_STATES, is_hull, load_hydro, sea_text};
@@ -64,6 +67,8 @@ pub struct Prepared {
     locked: Vec<f64>,
     /// The PTOs' names.
     units: Vec<String>,
+    /// Every PTO's torque law (its k_PTO where varied).
+    control: Control,
     bounds: Vec<Bound>,
     start: Option<Vec<f64>>,
     options: OptimizeOptions,
@@ -130,31 +135,70 @@ fn refuse_prescribed(
             "the objective is mean-power or seeds, over --vary c_pto",
         ));
     }
-    let mut parameters = args.pto_law.clone();
-    parameters.pto_law = None;
-    let damper = matches!(args.pto_law.pto_law, None | Some(LawArg::Damper));
-    if let Some(flag) = parameters
-        .given()
-        .or_else(|| (!damper).then_some("--pto-law"))
+    if let Some(b) = bounds
+        .iter()
+        .find(|b| !matches!(b.variable, Variable::CPto | Variable::KPto))
     {
         return Err(CliError::Usage(format!(
-            "{flag}: expected nothing or --pto-law damper for {origin}, a hull with BEM data \
-             (its PTOs are dampers), found a value"
-        )));
-    }
-    if let Some(b) = bounds.iter().find(|b| b.variable != Variable::CPto) {
-        return Err(CliError::Usage(format!(
-            "--vary: expected c_pto only for {origin}, a hull with BEM data (every PTO at one \
-             c_PTO), found {}",
+            "--vary: expected c_pto and k_pto only for {origin}, a hull with BEM data (every \
+             PTO at one c_PTO, under one law), found {}",
             b.variable.name()
         )));
     }
-    if bounds.is_empty() {
+    if !bounds.iter().any(|b| b.variable == Variable::CPto) {
         return Err(CliError::Usage(
             "--vary: expected c_pto:LO:HI, found none".to_owned(),
         ));
     }
     Ok(())
+}
+
+/// The one torque law of every PTO: `--pto-law` (with k_PTO where `--vary k_pto` sets
+/// it), else the joints' own law from the spec, which must then be one law for all; no
+/// switching law, and a varied k_PTO needs a law with a stiffness.
+fn hull_law(args: &OptimizeArgs, read: &ReadSpec, bounds: &[Bound]) -> Result<Control, CliError> {
+    let spec = &read.spec;
+    let own: Vec<Control> = spec
+        .coordinates()
+        .iter()
+        .filter_map(|k| match k.kind {
+            CoordinateKind::Joint(j) => Some(Control::from_spec(spec.joint[j].control.as_ref())),
+            CoordinateKind::Rotation(_) => None,
+        })
+        .collect();
+    let control = match law_with_varied(&args.pto_law, bounds).validate()? {
+        ControlChoice::Given(c) => c,
+        ControlChoice::FromSpec => match own.split_first() {
+            Some((first, rest)) if rest.iter().any(|c| c != first) => {
+                return Err(CliError::Usage(format!(
+                    "{}: expected one PTO law for every joint (optimize varies them together) \
+                     or --pto-law, found joints of different laws",
+                    read.origin
+                )));
+            }
+            Some((first, _)) => *first,
+            None => Control::Damper,
+        },
+    };
+    if !runs_on_joints(&control) {
+        return Err(CliError::Usage(format!(
+            "--pto-law: expected a law the joints of {} take (damper, spring-damper, \
+             saturated, rated or coulomb; the switching laws run on one coordinate), found \
+             law {}",
+            read.origin,
+            control.name()
+        )));
+    }
+    if matches!(control, Control::Coulomb { .. })
+        && bounds.iter().any(|b| b.variable == Variable::KPto)
+    {
+        return Err(CliError::Usage(
+            "--vary k_pto: expected a law with a stiffness (damper, spring-damper, saturated, \
+             rated), found law coulomb"
+                .to_owned(),
+        ));
+    }
+    Ok(control)
 }
 
 /// The wave flags as `simulate`'s, with H_s, T_p and the seed of one sea where given.
@@ -286,6 +330,7 @@ pub fn prepare(args: &OptimizeArgs, read: ReadSpec) -> Result<Prepared, CliError
     let tolerance = search_flags(args)?;
     require_full(args.spec.model, &read)?;
     refuse_prescribed(args, &read, &bounds)?;
+    let control = hull_law(args, &read, &bounds)?;
     let start = search_start(args, &bounds, &starts)?;
     let hydro = load_hydro(&read)?;
     let band = {
@@ -329,6 +374,7 @@ pub fn prepare(args: &OptimizeArgs, read: ReadSpec) -> Result<Prepared, CliError
     };
     let summary = seas[0].1.clone();
     Ok(Prepared {
+        control,
         y0: setup.q0.iter().chain(&setup.q_dot0).copied().collect(),
         locked: setup.locked,
         units,
@@ -394,6 +440,7 @@ fn search<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize>(
         y0: p.y0.clone(),
         locked: p.locked.clone(),
         c_pto: 0.0,
+        control: p.control,
         transient_periods: p.transient_periods,
         window_periods: p.window_periods,
         rtol: p.rtol,
@@ -405,6 +452,15 @@ fn search<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize>(
 }
 
 impl Prepared {
+    /// The name of the law searched: a varied k_PTO makes the damper a spring–damper.
+    fn law_name(&self) -> &'static str {
+        if self.bounds.iter().any(|b| b.variable == Variable::KPto) {
+            self.control.with_stiffness(1.0).name()
+        } else {
+            self.control.name()
+        }
+    }
+
     /// Runs the search.
     pub fn run(&self) -> Result<OptimizeReport, CliError> {
         let visit = Visit {
@@ -510,7 +566,7 @@ fn report_json<'a>(p: &'a Prepared, r: &'a OptimizeReport, flavour: &'static str
             HullObjective::MeanPower | HullObjective::Scatter => "mean-power",
             HullObjective::Seeds { .. } => "seeds",
         },
-        law: "damper",
+        law: p.law_name(),
         units: &p.units,
         transient_periods: p.transient_periods,
         window_periods: p.window_periods,

@@ -1,5 +1,6 @@
 //! `optimize` on a hull with BEM data (docs/pto.md §3): the total mean absorbed power of
-//! the hull's PTOs, all of them at one c_PTO, in a sea of regular or JONSWAP waves, or
+//! the hull's PTOs, all of them at one c_PTO and under one torque law (its k_PTO varied
+//! or not), in a sea of regular or JONSWAP waves, or
 //! in a scatter diagram of such seas, or over irregular records of one sea state.
 //!
 //! Each evaluation is one run from rest per sea ([`hull_heading_point`], as
@@ -12,6 +13,7 @@ use super::{Bound, Evaluate, Point, Variable, mean_less_spread};
 use crate::hull::HullHydro;
 use crate::hull::waves::Sea;
 use crate::model::Dynamics;
+use crate::pto::Control;
 use crate::studies::StudyError;
 use crate::studies::heading::{HeadingOptions, hull_heading_point};
 
@@ -56,6 +58,8 @@ pub struct HullCase<'a, D: ?Sized, const N: usize, const P: usize> {
     pub locked: Vec<f64>,
     /// c_PTO of every PTO where it is not varied, N m s/rad.
     pub c_pto: f64,
+    /// The torque law of every PTO (its k_PTO where `k_pto` is varied); no switching law.
+    pub control: Control,
     /// The seas' periods from rest discarded.
     pub transient_periods: usize,
     /// The seas' periods of the measured window.
@@ -69,12 +73,12 @@ pub struct HullCase<'a, D: ?Sized, const N: usize, const P: usize> {
 }
 
 impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> HullCase<'_, D, N, P> {
-    /// The mean power of all PTOs, W, in each sea at c_PTO `c` (the seas in parallel, in
-    /// order).
+    /// The mean power of all PTOs, W, in each sea at c_PTO `c` under the law `control`
+    /// (the seas in parallel, in order).
     ///
     /// # Errors
     /// A sea outside the data, a run's.
-    pub fn powers(&self, c: f64) -> Result<Vec<f64>, StudyError> {
+    pub fn powers(&self, c: f64, control: Control) -> Result<Vec<f64>, StudyError> {
         use rayon::prelude::*;
         self.seas
             .par_iter()
@@ -84,6 +88,7 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> HullCase<'_
                     duration: (self.transient_periods as f64 + self.window_periods as f64) * period,
                     transient: self.transient_periods as f64 * period,
                     c_pto: c,
+                    control,
                     rtol: self.rtol,
                     atol: self.atol,
                 };
@@ -101,21 +106,22 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> HullCase<'_
             .collect()
     }
 
-    /// c_PTO at `x`.
-    fn c_at(&self, bounds: &[Bound], x: &[f64]) -> Result<f64, StudyError> {
-        let mut c = self.c_pto;
+    /// c_PTO and the law at `x`: the varied c_PTO and k_PTO in place of the case's.
+    fn at(&self, bounds: &[Bound], x: &[f64]) -> Result<(f64, Control), StudyError> {
+        let (mut c, mut control) = (self.c_pto, self.control);
         for (b, &v) in bounds.iter().zip(x) {
             match b.variable {
                 Variable::CPto => c = v,
+                Variable::KPto => control = control.with_stiffness(v),
                 other => {
                     return Err(StudyError::Optimize(format!(
-                        "a hull with BEM data takes c_pto only, found {}",
+                        "a hull with BEM data takes c_pto and k_pto only, found {}",
                         other.name()
                     )));
                 }
             }
         }
-        Ok(c)
+        Ok((c, control))
     }
 }
 
@@ -123,7 +129,8 @@ impl<D: Dynamics<N> + Sync + ?Sized, const N: usize, const P: usize> Evaluate
     for HullCase<'_, D, N, P>
 {
     fn evaluate(&self, bounds: &[Bound], x: &[f64]) -> Result<Point, StudyError> {
-        let powers = self.powers(self.c_at(bounds, x)?)?;
+        let (c, control) = self.at(bounds, x)?;
+        let powers = self.powers(c, control)?;
         Ok(match self.objective {
             HullObjective::MeanPower | HullObjective::Scatter => {
                 let total: f64 = self.seas.iter().map(|s| s.probability).sum();
