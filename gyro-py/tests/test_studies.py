@@ -139,5 +139,7 @@ def test_optimize_on_a_hull(cli_json, tmp_path):
                             window_periods=2, max_iters=1)
     assert [c["tp"] for c in scatter["sea"]] == [6, 8]
     assert len(scatter["cases_mean_power_w"]) == 2
-    with pytest.raises(ValueError, match="^vary: expected c_pto only"):
+    with pytest.raises(ValueError, match="^vary: expected c_pto and k_pto only"):
+        gyro.optimize(path, **{**kw, "vary": {"c_pto": (0, 1000), "spin_rate": (100, 200)}})
+    with pytest.raises(ValueError, match="^vary: expected c_pto:LO:HI, found none"):
         gyro.optimize(path, **{**kw, "vary": {"k_pto": (0, 1000)}})

@@ -649,7 +649,8 @@ def optimize(
     then the probability-weighted mean power (docs/pto.md §3).
 
     A hull with BEM data (``spec="model-spec/specs/iswec-like.toml"``): the total mean power
-    of its PTOs, all at the one ``c_pto`` varied, in the sea of ``waves`` (``"regular"``:
+    of its PTOs, all at the one ``c_pto`` varied (and ``k_pto``, with ``vary``'s
+    ``"k_pto"``) under one law (``pto_law``, not a switching one), in the sea of ``waves`` (``"regular"``:
     ``wave_height``, ``period``; ``"jonswap"``: ``hs``, ``tp``, ``gamma``, ``spreading``,
     ``seed``, ``components``; ``heading`` for both), over ``seeds`` records of that sea
     (``objective="seeds"``, from ``first_seed``), or over a scatter diagram ``sea`` of
