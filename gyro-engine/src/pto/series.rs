@@ -150,16 +150,23 @@ impl TorqueSeries {
         self.law = law;
     }
 
+    /// A limited law's stiffness and limit, and the side of the limit it is on, to set.
+    fn limited(&mut self) -> Option<(f64, Limit, &mut Option<f64>)> {
+        match &mut self.law {
+            LawSeries::Limited {
+                stiffness,
+                limit,
+                beyond,
+            } => Some((*stiffness, *limit, beyond)),
+            _ => None,
+        }
+    }
+
     /// For a limited law, the side of its limit the state `y` (c_PTO `c`) is on, set in
     /// the law; true when `y` is on the limit itself, where the side is the one the
     /// motion heads to ([`TorqueSeries::heads_beyond`] on the series below it decides).
     pub fn choose_side(&mut self, y: &[f64; 2], c: f64) -> bool {
-        let LawSeries::Limited {
-            stiffness,
-            limit,
-            ref mut beyond,
-        } = self.law
-        else {
+        let Some((stiffness, limit, beyond)) = self.limited() else {
             return false;
         };
         let (over, sign) = overshoot(stiffness, limit, y[0], y[1], c);
@@ -174,12 +181,7 @@ impl TorqueSeries {
     /// `c`: whether the overshoot grows (`d/dt` of it at τ = 0 positive), so that the
     /// motion goes beyond; then the law is set beyond, with the torque's sign.
     pub fn heads_beyond(&mut self, s: &[[f64; 2]], c: &Coefficients) -> bool {
-        let LawSeries::Limited {
-            stiffness,
-            limit,
-            ref mut beyond,
-        } = self.law
-        else {
+        let Some((stiffness, limit, beyond)) = self.limited() else {
             return false;
         };
         let [eps, rate] = [0, 1].map(|i| [s[0][i], s.get(1).map_or(0.0, |r| r[i])]);

@@ -35,8 +35,8 @@ use super::outputs::{RunOutputs, Written};
 use super::progress::RunProgress;
 use super::simulate::{CheckedFlags, SimulateArgs, Simulated, integrator_text, run_failed, short};
 use super::simulate_tree::{
-    Coordinate, TreeSetup, coordinate_summaries, joint_pto, joint_ptos, require_full, run_lines,
-    visit_model,
+    Coordinate, TreeSetup, coordinate_summaries, joint_meters, joint_pto, joint_ptos, require_full,
+    run_lines, visit_model,
 };
 
 /// Whether a spec is a hull with BEM data.
@@ -340,24 +340,7 @@ fn execute<const N: usize, const P: usize, D: Dynamics<N> + ?Sized>(
         (cfg.t0, cfg.t_end),
         keep.then_some(p.dt_out),
     )?;
-    let mut meters: Vec<PowerMeter> = p
-        .coordinates
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            c.pto
-                .map(|k| PowerMeter::for_coordinate(joint_pto(&p.pto, &p.control, k), i, N))
-        })
-        .collect();
-    let mut metrics: Vec<PtoMeter> = p
-        .coordinates
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            c.pto
-                .map(|k| PtoMeter::on_coordinate(joint_pto(&p.pto, &p.control, k), i, N + i))
-        })
-        .collect();
+    let (mut meters, mut metrics) = joint_meters::<N>(&p.coordinates, &p.pto, &p.control);
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
     let mut scratch = Vec::new();
     let mut max_total_w = push_powers::<N>(p, 0.0, &cfg.y0, &mut scratch);

@@ -295,6 +295,26 @@ pub(super) fn joint_pto(pto: &[PtoLaw], control: &[Control], k: usize) -> Pto {
     Pto::new(pto[k], control[k])
 }
 
+/// A power meter and a PTO-metrics meter for each joint with a PTO of a run of N
+/// coordinates (the state's angles first, then the rates).
+pub(super) fn joint_meters<const N: usize>(
+    coordinates: &[Coordinate],
+    pto: &[PtoLaw],
+    control: &[Control],
+) -> (Vec<PowerMeter>, Vec<gyro_engine::pto::PtoMeter>) {
+    coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| {
+            let law = joint_pto(pto, control, c.pto?);
+            Some((
+                PowerMeter::for_coordinate(law, i, N),
+                gyro_engine::pto::PtoMeter::on_coordinate(law, i, N + i),
+            ))
+        })
+        .unzip()
+}
+
 fn coordinates_of(spec: &Spec) -> Vec<Coordinate> {
     let mut ptos = 0;
     spec.coordinates()
@@ -597,25 +617,7 @@ where
         (cfg.t0, cfg.t_end),
         keep.then_some(p.dt_out),
     )?;
-    let mut meters: Vec<PowerMeter> = p
-        .coordinates
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            c.pto
-                .map(|k| PowerMeter::for_coordinate(joint_pto(&p.pto, &p.control, k), i, N))
-        })
-        .collect();
-    let mut metrics: Vec<gyro_engine::pto::PtoMeter> = p
-        .coordinates
-        .iter()
-        .enumerate()
-        .filter_map(|(i, c)| {
-            let pto = |k| joint_pto(&p.pto, &p.control, k);
-            c.pto
-                .map(|k| gyro_engine::pto::PtoMeter::on_coordinate(pto(k), i, N + i))
-        })
-        .collect();
+    let (mut meters, mut metrics) = joint_meters::<N>(&p.coordinates, &p.pto, &p.control);
     let mut progress = RunProgress::new(p.quiet, cfg.t0, cfg.t_end);
     let mut max_total_w = total_power::<N>(p, cfg.t0, &cfg.y0);
     let mut max_reaction_nm = reaction_at(model, waves, &cfg, cfg.t0, &cfg.y0).map(f64::abs);
