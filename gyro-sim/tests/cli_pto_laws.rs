@@ -396,3 +396,59 @@ fn a_tree_run_reports_each_joints_metrics() {
         assert_eq!(v["pto_metrics"]["law"], name);
     }
 }
+
+/// MPPT's shrinking step through the flags and the spec (docs/pto.md §1.4): the spec's
+/// `mppt_shrink` is the flag's `--mppt-shrink`, the summary's last c_PTO moves off the
+/// fixed-step run's, and a factor outside (0, 1] is refused in either, naming it.
+#[test]
+fn mppt_shrink_from_the_flags_and_the_spec() {
+    let json = |args: &[&str]| -> Value {
+        let o = run(&[
+            &["simulate", "--period", "5", "--duration", "200", "--json"][..],
+            args,
+        ]
+        .concat());
+        assert_eq!(o.code, 0, "{args:?}: {}", o.stderr);
+        serde_json::from_str(o.stdout.trim()).unwrap()
+    };
+    let law = [
+        "--c-pto",
+        "3000",
+        "--pto-law",
+        "mppt",
+        "--mppt-window",
+        "10",
+        "--mppt-step",
+        "400",
+    ];
+    let fixed = json(&law);
+    let flags = json(&[&law[..], &["--mppt-shrink", "0.5"]].concat());
+    assert_ne!(fixed["c_pto"], flags["c_pto"], "{fixed} {flags}");
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("mppt.toml");
+    let base =
+        fs::read_to_string(workspace_file("model-spec/specs/horizontal-flywheel.toml")).unwrap();
+    let with = |shrink: &str| {
+        base.replacen(
+            "[pto]\n",
+            &format!(
+                "[pto]\nlaw = \"mppt\"\nmppt_window = 10\nmppt_step = 400\nmppt_shrink = {shrink}\n"
+            ),
+            1,
+        )
+    };
+    fs::write(&spec, with("0.5")).unwrap();
+    let from_spec = json(&["--spec", s(&spec), "--c-pto", "3000"]);
+    assert_eq!(from_spec["c_pto"], flags["c_pto"]);
+    assert_eq!(from_spec["mean_power_w"], flags["mean_power_w"]);
+    let o = run(&[&["simulate"][..], &law[..], &["--mppt-shrink", "1.5"]].concat());
+    assert_usage_error(&o, &law, "--mppt-shrink", "1.5");
+    fs::write(&spec, with("2")).unwrap();
+    let o = run(&["simulate", "--spec", s(&spec)]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("mppt_shrink") && o.stderr.contains("at most 1"),
+        "{}",
+        o.stderr
+    );
+}

@@ -47,7 +47,7 @@ const JOINT: &[&str] = &[
 ];
 const GIMBAL: &[&str] = &["axis", "r0"];
 /// `[pto]` (the one-gimbal legacy table): the damper's two numbers and the law's keys.
-const PTO: &[&str] = &concat::<12>(&["friction", "damping"], PTO_LAW);
+const PTO: &[&str] = &concat::<13>(&["friction", "damping"], PTO_LAW);
 /// `[joint.pto]`: the torque law and its parameters.
 const PTO_LAW: &[&str] = &[
     "law",
@@ -60,6 +60,7 @@ const PTO_LAW: &[&str] = &[
     "declutch_time",
     "mppt_window",
     "mppt_step",
+    "mppt_shrink",
 ];
 
 /// `a` then `b`, in a constant (N must be their total length: checked when it is built).
@@ -354,6 +355,7 @@ impl<'s> Reader<'s> {
             declutch_time: number("declutch_time"),
             mppt_window: number("mppt_window"),
             mppt_step: number("mppt_step"),
+            mppt_shrink: number("mppt_shrink"),
         }
     }
 

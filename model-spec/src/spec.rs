@@ -228,7 +228,10 @@ impl PtoLawKind {
             PtoLawKind::Coulomb => (&["coulomb_torque"], &["coulomb_torque", "coulomb_rate"]),
             PtoLawKind::Latching => (&["latch_hold"], &["latch_hold"]),
             PtoLawKind::Declutching => (&["declutch_time"], &["declutch_time"]),
-            PtoLawKind::Mppt => (&["mppt_window", "mppt_step"], &["mppt_window", "mppt_step"]),
+            PtoLawKind::Mppt => (
+                &["mppt_window", "mppt_step"],
+                &["mppt_window", "mppt_step", "mppt_shrink"],
+            ),
         }
     }
 }
@@ -284,11 +287,15 @@ pub struct PtoControl {
     /// Δc, the MPPT step of c_PTO, N m s/rad, > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mppt_step: Option<f64>,
+    /// F, the factor the MPPT step is multiplied by at each reversal, 0 < F ≤ 1 (1, a
+    /// fixed step, when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mppt_shrink: Option<f64>,
 }
 
 impl PtoControl {
     /// Each parameter field's name and value.
-    pub fn parameters(&self) -> [(&'static str, Option<f64>); 9] {
+    pub fn parameters(&self) -> [(&'static str, Option<f64>); 10] {
         [
             ("stiffness", self.stiffness),
             ("max_torque", self.max_torque),
@@ -299,6 +306,7 @@ impl PtoControl {
             ("declutch_time", self.declutch_time),
             ("mppt_window", self.mppt_window),
             ("mppt_step", self.mppt_step),
+            ("mppt_shrink", self.mppt_shrink),
         ]
     }
 }

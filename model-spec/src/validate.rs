@@ -51,6 +51,9 @@ const LENGTH: Bound = Bound::new("a length", 1e4, "m");
 /// 6.6e8 kg fully laden); a flywheel is tonnes.
 const MASS: Bound = Bound::new("a mass", 1e9, "kg");
 
+/// `joint.pto.mppt_shrink`: a factor of the MPPT step, at most 1 (a fixed step).
+const SHRINK: Bound = Bound::new("the MPPT step's factor", 1.0, "(1 keeps the step fixed)");
+
 /// `body[i].inertia` and `platform.hull.inertia` components, kg m²: a million tonnes at a
 /// radius of gyration of 30 m; a flywheel is thousands, ISWEC's 15 m hull some 7e6.
 const INERTIA: Bound = Bound::new("a principal inertia", 1e12, "kg m²");
@@ -406,6 +409,11 @@ impl Validator<'_> {
                 }
                 Some(x) if field == "stiffness" => {
                     self.finite(&at, x);
+                }
+                Some(x) if field == "mppt_shrink" => {
+                    if self.positive(&at, x) {
+                        self.bounded(&at, x, &SHRINK);
+                    }
                 }
                 Some(x) => {
                     self.positive(&at, x);

@@ -265,6 +265,7 @@ fn specs_round_trip_through_to_toml_string() {
         declutch_time: None,
         mppt_window: None,
         mppt_step: None,
+        mppt_shrink: None,
     });
     reactive.validate().unwrap();
     specs.push(reactive);

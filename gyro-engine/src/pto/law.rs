@@ -79,8 +79,11 @@ pub enum Control {
     Mppt {
         /// T_w, the window, s (> 0).
         window: f64,
-        /// Δc, the step of c_PTO, N m s/rad (> 0).
+        /// Δc, the first step of c_PTO, N m s/rad (> 0).
         step: f64,
+        /// F, the factor of the step at each reversal of direction (0 < F ≤ 1; 1 keeps
+        /// the step fixed, F < 1 shrinks it geometrically onto the maximum).
+        shrink: f64,
     },
 }
 
@@ -123,6 +126,7 @@ impl Control {
             K::Mppt => Control::Mppt {
                 window: c.mppt_window.unwrap_or(f64::INFINITY),
                 step: c.mppt_step.unwrap_or(0.0),
+                shrink: c.mppt_shrink.unwrap_or(1.0),
             },
         }
     }
@@ -497,6 +501,7 @@ mod tests {
             declutch_time: None,
             mppt_window: None,
             mppt_step: None,
+            mppt_shrink: None,
         };
         assert_eq!(
             Control::from_spec(Some(&spec)),

@@ -206,6 +206,7 @@ fn laws() -> Vec<Pto> {
             Control::Mppt {
                 window: 10.0,
                 step: 200.0,
+                shrink: 1.0,
             },
         ),
     ]

@@ -210,8 +210,13 @@ where
     };
     let control = cfg.pto.control;
     observer.begin(cfg.t0, &cfg.y0, cfg.t_end);
-    if let Control::Mppt { window, step } = control {
-        return chain.mppt(model, excitation, cfg, window, step, observer);
+    if let Control::Mppt {
+        window,
+        step,
+        shrink,
+    } = control
+    {
+        return chain.mppt(model, excitation, cfg, window, (step, shrink), observer);
     }
     let mut held = false;
     let mut stopped = false;
@@ -277,14 +282,15 @@ struct Chain {
 impl Chain {
     /// The MPPT law's run: windows of `window` s at constant c_PTO, each followed by the
     /// perturb-and-observe update `c ← max(0, c + d Δc)`, the direction d (+1 at the
-    /// start) reversed whenever a window's mean power falls below the previous one's.
+    /// start) reversed whenever a window's mean power falls below the previous one's, and
+    /// Δc multiplied by `shrink` F at each reversal (`(step, shrink)`).
     fn mppt<M, E, O>(
         mut self,
         model: &M,
         excitation: &E,
         cfg: &RunConfig,
         window: f64,
-        step: f64,
+        (mut step, shrink): (f64, f64),
         observer: &mut O,
     ) -> Result<SwitchedOutcome, IntegrateError>
     where
@@ -318,6 +324,7 @@ impl Chain {
             });
             if previous.is_some_and(|q| p < q) {
                 direction = -direction;
+                step *= shrink;
             }
             previous = Some(p);
             if self.t < self.t_end {

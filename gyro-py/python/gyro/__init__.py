@@ -129,6 +129,7 @@ class _PtoLaw(TypedDict, total=False):
     declutch_time: _Num
     mppt_window: _Num
     mppt_step: _Num
+    mppt_shrink: _Num
 
 
 class _Sea(TypedDict, total=False):
@@ -561,7 +562,7 @@ def simulate(
     (``"spring-damper"`` with ``k_pto``, ``"saturated"`` with ``max_torque``, ``"rated"``
     with ``max_power``, ``"coulomb"`` with ``coulomb_torque`` and ``coulomb_rate``,
     ``"latching"`` with ``latch_hold``, ``"declutching"`` with ``declutch_time``,
-    ``"mppt"`` with ``mppt_window`` and ``mppt_step``: docs/pto.md), ``duration=140`` (s),
+    ``"mppt"`` with ``mppt_window``, ``mppt_step`` and optionally ``mppt_shrink``: docs/pto.md), ``duration=140`` (s),
     ``dt_out=0.01`` (s), ``eps0=0``, ``eps_dot0=0``, ``integrator="dop853"`` (or ``"rk4"``
     with ``step``, or ``"taylor"``: one-coordinate runs of the full model only,
     docs/cli.md §3),

@@ -79,6 +79,23 @@ pub struct PtoLawArgs {
     /// Step Δc of `mppt`: the change of c_PTO after each window, N m s/rad, > 0.
     #[arg(long, value_name = "C", value_parser = num, allow_hyphen_values = true)]
     pub mppt_step: Option<Num>,
+
+    /// Factor F of `mppt`'s step at each reversal of direction, 0 < F ≤ 1 [default: 1, a
+    /// fixed step].
+    #[arg(long, value_name = "F", value_parser = num, allow_hyphen_values = true)]
+    pub mppt_shrink: Option<Num>,
+}
+
+/// `--mppt-shrink`: a factor in (0, 1].
+fn shrink_factor(n: &Num) -> Result<f64, CliError> {
+    match n.value {
+        v if v > 0.0 && v <= 1.0 => Ok(v),
+        _ => Err(CliError::flag(
+            "--mppt-shrink",
+            "a factor in (0, 1] (1 keeps the step fixed)",
+            &n.text,
+        )),
+    }
 }
 
 /// A checked torque-law choice, before the spec is known.
@@ -113,7 +130,7 @@ impl PtoLawArgs {
 
     /// Each parameter's flag, the spec's name of its field ([`PtoLawKind::fields`]) and
     /// its value.
-    fn parameters(&self) -> [(&'static str, &'static str, Option<&Num>); 9] {
+    fn parameters(&self) -> [(&'static str, &'static str, Option<&Num>); 10] {
         [
             ("--k-pto", "stiffness", self.k_pto.as_ref()),
             ("--max-torque", "max_torque", self.max_torque.as_ref()),
@@ -132,6 +149,7 @@ impl PtoLawArgs {
             ),
             ("--mppt-window", "mppt_window", self.mppt_window.as_ref()),
             ("--mppt-step", "mppt_step", self.mppt_step.as_ref()),
+            ("--mppt-shrink", "mppt_shrink", self.mppt_shrink.as_ref()),
         ]
     }
 
@@ -213,6 +231,10 @@ impl PtoLawArgs {
                 step: required("--mppt-step", name, self.mppt_step.as_ref(), |n| {
                     positive("--mppt-step", n, "a step > 0 (N m s/rad)")
                 })?,
+                shrink: match self.mppt_shrink.as_ref() {
+                    None => 1.0,
+                    Some(n) => shrink_factor(n)?,
+                },
             },
         };
         Ok(ControlChoice::Given(control))
@@ -338,6 +360,7 @@ mod tests {
             pto_law: Some(PtoLawKind::Mppt),
             mppt_window: n("-1"),
             mppt_step: n("100"),
+            mppt_shrink: None,
             ..PtoLawArgs::default()
         });
         assert_eq!(e, "--mppt-window: expected a window > 0 (s), found -1");

@@ -574,8 +574,17 @@ fn pto_text(pto: &Pto, c_f: f64) -> String {
         Control::Declutching { duration, .. } => {
             format!("declutching, {damping}, T_D = {duration} s")
         }
-        Control::Mppt { window, step } => format!(
-            "mppt (perturb and observe) from {damping}, window {window} s, step {step} N m s/rad"
+        Control::Mppt {
+            window,
+            step,
+            shrink,
+        } => format!(
+            "mppt (perturb and observe) from {damping}, window {window} s, step {step} N m s/rad{}",
+            if shrink < 1.0 {
+                format!(", × {shrink} at each reversal")
+            } else {
+                String::new()
+            }
         ),
     }
 }

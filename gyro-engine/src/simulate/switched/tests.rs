@@ -397,7 +397,11 @@ fn mppt_on_the_linear_model_converges_near_the_optimal_damping() {
     let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], period).unwrap();
     let step = 100.0;
     let window = 2.0 * period;
-    let control = Control::Mppt { window, step };
+    let control = Control::Mppt {
+        window,
+        step,
+        shrink: 1.0,
+    };
     for integrator in [
         Integrator::dop853(1e-9, 1e-9),
         Integrator::Rk4 { step: 1e-3 },
@@ -432,4 +436,48 @@ fn mppt_on_the_linear_model_converges_near_the_optimal_damping() {
         assert!(meter.mean_w() > 0.0);
         assert_eq!(steps.spans.last().unwrap().1, cfg.t_end);
     }
+}
+
+/// The shrinking step (issue 16's "MPPT with a shrinking step"): the same climb with
+/// Δc = 400 halved at each reversal stops cycling and settles on c*: after 60 windows
+/// the c_PTO of the last 10 is within 0.5 % of c* = √(R² + X²), each step of c_PTO is
+/// the previous one's or half of it, and the last is below 1 N m s/rad.
+#[test]
+fn mppt_with_a_shrinking_step_settles_on_the_optimal_damping() {
+    use crate::pto::law_tests::{Oscillator, linear_model};
+    use std::f64::consts::TAU;
+    let model = linear_model();
+    let osc = Oscillator::of(&model);
+    let period = 5.0;
+    let c_star = osc.resistance.hypot(osc.reactance(TAU / period));
+    let waves = Harmonic::from_degrees([0.0, 8.0, 0.0], period).unwrap();
+    let window = 2.0 * period;
+    let control = Control::Mppt {
+        window,
+        step: 400.0,
+        shrink: 0.5,
+    };
+    let cfg = RunConfig::new(60.0 * window, Pto::new(PtoLaw::Constant(3000.0), control));
+    let out = run_switched(&model, &waves, &cfg, &mut NoObserver).unwrap();
+    let w = &out.windows;
+    assert_eq!(w.len(), 60);
+    let steps: Vec<f64> = w
+        .windows(2)
+        .map(|p| (p[1].c_pto - p[0].c_pto).abs())
+        .collect();
+    for pair in steps.windows(2) {
+        let ratio = pair[1] / pair[0];
+        assert!(
+            (ratio - 1.0).abs() < 1e-9 || (ratio - 0.5).abs() < 1e-9,
+            "{steps:?}"
+        );
+    }
+    assert!(*steps.last().unwrap() < 1.0, "{steps:?}");
+    for x in &w[50..] {
+        assert!(
+            (x.c_pto / c_star - 1.0).abs() < 5e-3,
+            "{x:?} vs c* = {c_star}"
+        );
+    }
+    eprintln!("c* = {c_star:.2}, last window {:?}", w.last().unwrap());
 }
