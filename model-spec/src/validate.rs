@@ -410,11 +410,11 @@ impl Validator<'_> {
                 Some(x) if field == "stiffness" => {
                     self.finite(&at, x);
                 }
-                Some(x) if field == "mppt_shrink" => {
-                    if self.positive(&at, x) {
-                        self.bounded(&at, x, &SHRINK);
-                    }
+                Some(x) if field == "mppt_shrink" && self.positive(&at, x) => {
+                    self.bounded(&at, x, &SHRINK);
                 }
+                // Not positive: `positive` in the guard above reported it.
+                Some(_) if field == "mppt_shrink" => {}
                 Some(x) => {
                     self.positive(&at, x);
                 }
