@@ -13,8 +13,14 @@
 //! DOP853's default tolerance 1e-9, below 1e-9 s at 1e-12), while p_k, ε̇ being stationary
 //! there, is insensitive to it (error ∝ δt²) and carries only the integration error.
 //!
-//! Two extremes closer together than one sub-interval (`h / subdivisions`) can still be
-//! missed in pairs; they then bound a wiggle of ε̇ of height O((h/subdivisions)² |ε⃛|),
+//! On a step of the Taylor method, whose interpolant is a polynomial, the samples are
+//! instead the step's ends and the points that isolate the real roots of its ε̈
+//! polynomial ([`super::isolate`], Descartes' rule with bisection): each root of odd
+//! multiplicity alone between two samples, so no pair of extremes is missed however close
+//! (down to 2⁻²⁰ of the step), and a step without one costs two samples.
+//!
+//! On other steps, two extremes closer together than one sub-interval (`h / subdivisions`)
+//! can still be missed in pairs; they then bound a wiggle of ε̇ of height O((h/subdivisions)² |ε⃛|),
 //! which would contribute a near-zero ε̇_a. The default of 8 sub-intervals keeps this far
 //! below anything the branch counts resolve for DOP853 steps at the default tolerances.
 //!
@@ -24,6 +30,7 @@
 use std::ops::ControlFlow;
 
 use super::DenseStep;
+use super::isolate::isolating_points;
 
 /// One extremum of ε̇: a peak (`is_max`) or a trough.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,6 +72,8 @@ pub struct ExtremaTracker {
     /// End of the last step seen (its ε̈ sample is the next step's start sample).
     t_seen: Option<f64>,
     found: Vec<Extremum>,
+    /// The sample times of the step being looked at (kept to reuse its allocation).
+    times: Vec<f64>,
 }
 
 impl Default for ExtremaTracker {
@@ -90,6 +99,7 @@ impl ExtremaTracker {
             prev: None,
             t_seen: None,
             found: Vec::new(),
+            times: Vec::new(),
         }
     }
 
@@ -114,19 +124,16 @@ impl ExtremaTracker {
         if !(h > 0.0 && h.is_finite()) {
             return;
         }
-        let n = self.subdivisions;
+        let mut times = std::mem::take(&mut self.times);
+        self.sample_times(step, a, b, &mut times);
+        let n = times.len() - 1;
         // The start sample is the previous step's end sample, unless this is the first step
         // (or the steps are not contiguous).
         let j0 = if self.t_seen == Some(a) { 1 } else { 0 };
         if j0 == 0 {
             self.prev = None;
         }
-        for j in j0..=n {
-            let t = if j == n {
-                b
-            } else {
-                a + h * (j as f64 / n as f64)
-            };
+        for &t in &times[j0..=n] {
             let g = step.eps_ddot(t);
             if g == 0.0 || !g.is_finite() {
                 continue;
@@ -157,6 +164,34 @@ impl ExtremaTracker {
             self.prev = Some((t, g));
         }
         self.t_seen = Some(b);
+        self.times = times;
+    }
+
+    /// Where ε̈ is sampled in the step `[a, b]`: a Taylor step's ends and the points
+    /// that isolate the roots of its ε̈ polynomial (so no pair of extremes is missed), any
+    /// other step's ends and `subdivisions − 1` equally spaced points between.
+    fn sample_times<S: DenseStep + ?Sized>(&self, step: &S, a: f64, b: f64, times: &mut Vec<f64>) {
+        let h = b - a;
+        times.clear();
+        times.push(a);
+        match step.taylor_coefficients() {
+            Some(c) => {
+                // ε̈(τ) = Σ (k + 1) ε̇_{k+1} τ^k.
+                let mut d = [0.0; crate::series::MAX_ORDER + 1];
+                for k in 1..c.len().min(d.len() + 1) {
+                    d[k - 1] = k as f64 * c[k][1];
+                }
+                isolating_points(&d[..c.len().saturating_sub(1)], h, times);
+                for t in &mut times[1..] {
+                    *t += a;
+                }
+            }
+            None => {
+                let n = self.subdivisions;
+                times.extend((1..n).map(|j| a + h * (j as f64 / n as f64)));
+            }
+        }
+        times.push(b);
     }
 
     /// The extremes stored by [`observe`](Self::observe) so far, in time order.
@@ -420,5 +455,57 @@ mod tests {
                 is_max: true
             }]
         );
+    }
+
+    /// A Taylor step's extremes come from isolating the roots of its ε̈ polynomial: two
+    /// extremes 0.01 s apart inside one eighth of a 1 s step (ε̈ = (τ − 0.3)(τ − 0.31)
+    /// (τ − 0.8)) are both found, at the roots; the same interpolant seen as any other
+    /// step (eight equal sub-intervals) shows only the third.
+    #[test]
+    fn a_taylor_steps_close_extremes_are_isolated() {
+        use crate::integrate::step::Interp;
+        use crate::integrate::{State, Step};
+        // ε̈ = τ³ − 1.41 τ² + 0.581 τ − 0.0744; ε̇ its integral, ε̇(0) = 1.
+        let d = [-0.0744, 0.581, -1.41, 1.0];
+        let mut coeffs = [[0.0; 2]; 5];
+        coeffs[0][1] = 1.0;
+        for (k, &dk) in d.iter().enumerate() {
+            coeffs[k + 1][1] = dk / (k + 1) as f64;
+        }
+        let poly = |t: f64| coeffs.iter().rev().fold(0.0, |acc, c| acc * t + c[1]);
+        let step = Step {
+            t_old: 0.0,
+            t_new: 1.0,
+            y_old: [0.0, 1.0],
+            y_new: [0.0, poly(1.0)],
+            f_old: [1.0, d[0]],
+            f_new: [poly(1.0), d.iter().sum()],
+            last: true,
+            h: 1.0,
+            interp: Interp::Taylor { coeffs: &coeffs },
+        };
+        let mut taylor = ExtremaTracker::new();
+        let _ = taylor.observe(&step);
+        let t: Vec<f64> = taylor.extremes().iter().map(|e| e.t).collect();
+        assert_eq!(t.len(), 3, "{t:?}");
+        for (got, want) in t.iter().zip([0.3, 0.31, 0.8]) {
+            assert!((got - want).abs() < 1e-12, "{t:?}");
+        }
+        struct Plain<'a>(&'a Step<'a>);
+        impl DenseStep for Plain<'_> {
+            fn t_old(&self) -> f64 {
+                self.0.t_old
+            }
+            fn t_new(&self) -> f64 {
+                self.0.t_new
+            }
+            fn dense_both(&self, t: f64) -> (State, State) {
+                self.0.dense_both(t)
+            }
+        }
+        let mut sampled = ExtremaTracker::new();
+        let _ = sampled.observe(&Plain(&step));
+        assert_eq!(sampled.extremes().len(), 1);
+        assert!((sampled.extremes()[0].t - 0.8).abs() < 1e-12);
     }
 }

@@ -22,6 +22,7 @@
 
 pub mod branches;
 pub mod extremes;
+pub mod isolate;
 pub mod lyapunov;
 pub mod power;
 pub mod series;
@@ -72,6 +73,11 @@ pub trait DenseStep {
     fn eps_ddot(&self, t: f64) -> f64 {
         self.dense_both(t).1[1]
     }
+    /// The interpolant as a Taylor polynomial `Σ c_k (t − t_old)^k`, `c_k = [ε_k, ε̇_k]`,
+    /// when it is one (a step of the Taylor method), whose roots can then be isolated.
+    fn taylor_coefficients(&self) -> Option<&[State]> {
+        None
+    }
 }
 
 impl DenseStep for Step<'_> {
@@ -90,6 +96,12 @@ impl DenseStep for Step<'_> {
     fn dense(&self, t: f64) -> State {
         Step::dense(self, t)
     }
+    fn taylor_coefficients(&self) -> Option<&[State]> {
+        match &self.interp {
+            crate::integrate::step::Interp::Taylor { coeffs } => Some(coeffs),
+            _ => None,
+        }
+    }
 }
 
 impl<S: DenseStep + ?Sized> DenseStep for &S {
@@ -107,6 +119,9 @@ impl<S: DenseStep + ?Sized> DenseStep for &S {
     }
     fn dense(&self, t: f64) -> State {
         (**self).dense(t)
+    }
+    fn taylor_coefficients(&self) -> Option<&[State]> {
+        (**self).taylor_coefficients()
     }
 }
 

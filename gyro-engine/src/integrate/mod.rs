@@ -64,7 +64,7 @@ mod grid;
 pub mod interrupt;
 mod observer;
 mod rk4;
-mod step;
+pub(crate) mod step;
 mod taylor;
 #[cfg(test)]
 mod taylor_runs;
