@@ -316,8 +316,7 @@ pub fn one_coordinate_lanes(
         gather(&mut c[ACCEL + axis], order, |l| &ws[l].motion.accel[axis]);
     }
     assert!(
-        ws.iter()
-            .all(|w| !w.torque.law().adds_torque() && w.torque.law() != LawSeries::Held),
+        ws.iter().all(|w| w.torque.law().runs_in_lanes()),
         "a batch runs the damper law only"
     );
     gather(&mut c[C_PTO], order, |l| &ws[l].c_pto);

@@ -629,10 +629,11 @@ fn the_energy_balance_closes_under_a_torque_law() {
         ),
         (&["--pto-law", "rated", "--max-power", "5000"][..], "rated"),
     ] {
+        let spec = iswec();
         let mut args = vec![
             "simulate",
             "--spec",
-            &iswec(),
+            &spec,
             "--waves",
             "regular",
             "--wave-height",
@@ -645,13 +646,9 @@ fn the_energy_balance_closes_under_a_torque_law() {
             "4750",
             "--json",
             "-q",
-        ]
-        .into_iter()
-        .map(str::to_owned)
-        .collect::<Vec<_>>();
-        args.extend(law.iter().map(|a| a.to_string()));
-        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = run(&refs);
+        ];
+        args.extend_from_slice(law);
+        let o = run(&args);
         assert_eq!(o.code, 0, "{}", o.stderr);
         let v: Value = serde_json::from_str(o.stdout.trim()).unwrap();
         let e = &v["energy"];

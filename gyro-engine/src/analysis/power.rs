@@ -95,25 +95,25 @@ impl EnergyMeter {
 
     /// Adds the part of the step inside the window.
     pub fn observe<S: DenseStep + ?Sized>(&mut self, step: &S, c_pto: impl Fn(f64) -> f64) {
-        let a = step.t_old().max(self.t_start);
-        let b = step.t_new().min(self.t_end);
-        if b > a {
-            self.energy += power_integral(step, a, b, c_pto);
-            self.covered += b - a;
-        }
+        self.add(step, |a, b| power_integral(step, a, b, c_pto));
     }
 
     /// Adds the part of the step inside the window for the PTO `pto` (any torque law:
     /// its power `−τ ε̇` at the quadrature's nodes of the dense output).
     pub fn observe_pto<S: DenseStep + ?Sized>(&mut self, step: &S, pto: &crate::pto::Pto) {
+        let power = |t: f64| {
+            let y = step.dense(t);
+            pto.power(t, y[0], y[1])
+        };
+        self.add(step, |a, b| gauss_legendre_8(power, a, b));
+    }
+
+    /// Adds `energy(a, b)` over `[a, b]`, the step's part inside the window, if any.
+    fn add<S: DenseStep + ?Sized>(&mut self, step: &S, energy: impl FnOnce(f64, f64) -> f64) {
         let a = step.t_old().max(self.t_start);
         let b = step.t_new().min(self.t_end);
         if b > a {
-            let power = |t: f64| {
-                let y = step.dense(t);
-                pto.power(t, y[0], y[1])
-            };
-            self.energy += gauss_legendre_8(power, a, b);
+            self.energy += energy(a, b);
             self.covered += b - a;
         }
     }

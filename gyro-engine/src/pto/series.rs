@@ -13,6 +13,7 @@
 //! ends where the limit is reached or left ([`TorqueSeries::exit_within`], the root of
 //! the limit function on the step's polynomial), so no step straddles the kink.
 
+use crate::integrate::step::taylor_polynomial;
 use crate::series::{Coefficients, MAX_ORDER, at_order_0, cauchy, reciprocal};
 
 use super::{Control, Pto};
@@ -98,6 +99,12 @@ impl LawSeries {
                 beyond: None,
             },
         }
+    }
+
+    /// Whether a batch's lockstep lanes can run the law: the damper, engaged or not (the
+    /// lanes build no other law's torque).
+    pub fn runs_in_lanes(&self) -> bool {
+        matches!(self, LawSeries::Damper | LawSeries::Disengaged)
     }
 
     /// Whether the law adds a torque beyond the damper's (`τ_x ≠ 0`).
@@ -200,14 +207,15 @@ impl TorqueSeries {
     /// For a limited law, the first instant in `(t, t + h]` where the step's polynomial
     /// `coeffs` (c_PTO's series `c`) reaches the limit from below it, or leaves it from
     /// beyond: the overshoot's sign change, bracketed on eight points of the step and
-    /// found by Brent's method. Two crossings between neighbouring points are not seen
-    /// (a step is a small part of a forcing period).
+    /// found by Brent's method; `h()`, the step the integrator would take, is asked only
+    /// for a limited law. Two crossings between neighbouring points are not seen (a step
+    /// is a small part of a forcing period).
     pub fn exit_within(
         &self,
         t: f64,
         coeffs: &[[f64; 2]],
         c: &Coefficients,
-        h: f64,
+        h: impl FnOnce() -> f64,
     ) -> Option<f64> {
         let LawSeries::Limited {
             stiffness,
@@ -220,9 +228,10 @@ impl TorqueSeries {
         let side = if beyond.is_some() { -1.0 } else { 1.0 };
         let poly = |a: &[f64], tau: f64| a.iter().rev().fold(0.0, |acc, v| acc * tau + v);
         let g = |tau: f64| {
-            let y = [0, 1].map(|i| coeffs.iter().rev().fold(0.0, |acc, r| acc * tau + r[i]));
+            let y = taylor_polynomial(coeffs, tau).0;
             side * overshoot(stiffness, limit, y[0], y[1], poly(&c[..coeffs.len()], tau)).0
         };
+        let h = h();
         // Inside the side the step starts on, whatever rounding says at τ = 0.
         let (mut a, mut ga) = (0.0, -f64::MIN_POSITIVE);
         for j in 1..=8 {

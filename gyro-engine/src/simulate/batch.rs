@@ -101,12 +101,12 @@ fn batch_method(
 /// A batch's lanes run the damper (engaged or not): the torque of the other laws is
 /// built per case (`pto::series`), which the lanes do not.
 fn damper_only(ws: &Workspace) -> Result<(), crate::integrate::NoSeries> {
-    use crate::pto::series::LawSeries;
-    match ws.torque.law() {
-        LawSeries::Damper | LawSeries::Disengaged => Ok(()),
-        _ => Err(crate::integrate::NoSeries(
+    if ws.torque.law().runs_in_lanes() {
+        Ok(())
+    } else {
+        Err(crate::integrate::NoSeries(
             "a batch runs the damper PTO law only (the other laws run one case at a time)",
-        )),
+        ))
     }
 }
 

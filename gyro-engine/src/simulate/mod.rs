@@ -243,13 +243,7 @@ impl<M: EquationOfMotion + ?Sized, E: Excitation + ?Sized> System for Rhs<'_, M,
         ws: &crate::series::Workspace,
         h: &dyn Fn() -> f64,
     ) -> Option<f64> {
-        if !matches!(
-            ws.torque.law(),
-            crate::pto::series::LawSeries::Limited { .. }
-        ) {
-            return None;
-        }
-        ws.torque.exit_within(t, coeffs, &ws.c_pto, h())
+        ws.torque.exit_within(t, coeffs, &ws.c_pto, h)
     }
 }
 

@@ -12,11 +12,9 @@ use gyro_engine::hull::waves::WaveField;
 use gyro_engine::model::{Dynamics, TreeVisitor};
 use gyro_engine::output::WavesSummary;
 use gyro_engine::pto::Control;
-use gyro_engine::pto::law::runs_on_joints;
 use gyro_engine::studies::optimize::hull::{HullCase, HullObjective, HullSea};
 use gyro_engine::studies::{Bound, OptimizeOptions, OptimizeReport, Variable, optimize};
 use gyro_plot::studies::Labels;
-use model_spec::CoordinateKind;
 use serde::Serialize;
 
 use super::CliError;
@@ -30,7 +28,7 @@ use super::pto_law::ControlChoice;
 use super::sea::{HullSeaCase, read_hull};
 use super::simulate::short;
 use super::simulate_hull::{SMALL_STATES, is_hull, load_hydro, sea_text};
-use super::simulate_tree::{TreeSetup, require_full, visit_model};
+use super::simulate_tree::{TreeSetup, joint_law, joints_with_pto, require_full, visit_model};
 use super::study::{power, sig, to_json};
 
 /// The spec of `--spec` when it is a hull with BEM data (then this module's), else `None`.
@@ -158,37 +156,24 @@ fn refuse_prescribed(
 /// switching law, and a varied k_PTO needs a law with a stiffness.
 fn hull_law(args: &OptimizeArgs, read: &ReadSpec, bounds: &[Bound]) -> Result<Control, CliError> {
     let spec = &read.spec;
-    let own: Vec<Control> = spec
-        .coordinates()
-        .iter()
-        .filter_map(|k| match k.kind {
-            CoordinateKind::Joint(j) => Some(Control::from_spec(spec.joint[j].control.as_ref())),
-            CoordinateKind::Rotation(_) => None,
-        })
-        .collect();
-    let control = match law_with_varied(&args.pto_law, bounds).validate()? {
-        ControlChoice::Given(c) => c,
-        ControlChoice::FromSpec => match own.split_first() {
-            Some((first, rest)) if rest.iter().any(|c| c != first) => {
+    let joints = joints_with_pto(spec);
+    let own = |j: usize| Control::from_spec(spec.joint[j].control.as_ref());
+    let choice = law_with_varied(&args.pto_law, bounds).validate()?;
+    let (control, j) = match (choice, joints.split_first()) {
+        (ControlChoice::Given(c), _) => (c, 0),
+        (ControlChoice::FromSpec, Some((&first, rest))) => {
+            if rest.iter().any(|&j| own(j) != own(first)) {
                 return Err(CliError::Usage(format!(
                     "{}: expected one PTO law for every joint (optimize varies them together) \
                      or --pto-law, found joints of different laws",
                     read.origin
                 )));
             }
-            Some((first, _)) => *first,
-            None => Control::Damper,
-        },
+            (own(first), first)
+        }
+        (ControlChoice::FromSpec, None) => (Control::Damper, 0),
     };
-    if !runs_on_joints(&control) {
-        return Err(CliError::Usage(format!(
-            "--pto-law: expected a law the joints of {} take (damper, spring-damper, \
-             saturated, rated or coulomb; the switching laws run on one coordinate), found \
-             law {}",
-            read.origin,
-            control.name()
-        )));
-    }
+    let control = joint_law(control, read, choice, j)?;
     if matches!(control, Control::Coulomb { .. })
         && bounds.iter().any(|b| b.variable == Variable::KPto)
     {

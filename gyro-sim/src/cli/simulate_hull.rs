@@ -445,7 +445,7 @@ fn summary(p: &HullPlan, r: &HullReport) -> Summary {
     let coordinates = coordinate_summaries(
         &p.coordinates,
         &p.pto,
-        (&r.meters, Some(&r.metrics)),
+        (&r.meters, &r.metrics),
         ends,
         p.duration,
     );

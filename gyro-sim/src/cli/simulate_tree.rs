@@ -257,37 +257,56 @@ pub(super) fn joint_ptos(
     c: &CheckedFlags,
 ) -> Result<(Vec<PtoLaw>, Vec<Control>), CliError> {
     let spec = &read.spec;
-    let joints: Vec<usize> = spec
-        .coordinates()
+    let joints = joints_with_pto(spec);
+    let controls = joints
         .iter()
-        .filter_map(|k| match k.kind {
-            CoordinateKind::Joint(j) => Some(j),
-            CoordinateKind::Rotation(_) => None,
+        .map(|&j| {
+            let control = c
+                .control
+                .or(Control::from_spec(spec.joint[j].control.as_ref()));
+            joint_law(control, read, c.control, j)
         })
-        .collect();
-    let mut controls = Vec::with_capacity(joints.len());
-    for &j in &joints {
-        let own = Control::from_spec(spec.joint[j].control.as_ref());
-        let control = c.control.or(own);
-        if !runs_on_joints(&control) {
-            let whose = match c.control {
-                ControlChoice::Given(_) => "--pto-law".to_owned(),
-                ControlChoice::FromSpec => format!("{}: joint[{j}].pto", read.origin),
-            };
-            return Err(CliError::Usage(format!(
-                "{whose}: expected a law the joints of a spec of several coordinates take \
-                 (damper, spring-damper, saturated, rated or coulomb; the switching laws run \
-                 on one coordinate), found law {}",
-                control.name()
-            )));
-        }
-        controls.push(control);
-    }
+        .collect::<Result<_, _>>()?;
     let laws = joints
         .iter()
         .map(|&j| c.pto.law(&spec.joint[j], c.duration))
         .collect();
     Ok((laws, controls))
+}
+
+/// The joints with a PTO, in coordinate order (the index of each in `spec.joint`).
+pub(super) fn joints_with_pto(spec: &Spec) -> Vec<usize> {
+    spec.coordinates()
+        .iter()
+        .filter_map(|k| match k.kind {
+            CoordinateKind::Joint(j) => Some(j),
+            CoordinateKind::Rotation(_) => None,
+        })
+        .collect()
+}
+
+/// `control` if the joints of a spec of several coordinates take it, else the usage
+/// error naming where it came from: `--pto-law` when `choice` is the flags', joint `j`'s
+/// `[joint.pto]` otherwise.
+pub(super) fn joint_law(
+    control: Control,
+    read: &ReadSpec,
+    choice: ControlChoice,
+    j: usize,
+) -> Result<Control, CliError> {
+    if runs_on_joints(&control) {
+        return Ok(control);
+    }
+    let whose = match choice {
+        ControlChoice::Given(_) => "--pto-law".to_owned(),
+        ControlChoice::FromSpec => format!("{}: joint[{j}].pto", read.origin),
+    };
+    Err(CliError::Usage(format!(
+        "{whose}: expected a law the joints of a spec of several coordinates take (damper, \
+         spring-damper, saturated, rated or coulomb; the switching laws run on one \
+         coordinate), found law {}",
+        control.name()
+    )))
 }
 
 /// PTO `k` of a plan: its damping and its torque law.
@@ -705,12 +724,11 @@ fn pto_text(p: &TreePlan) -> String {
 }
 
 /// Each coordinate's end state `q`, `q_dot` and, for a joint, its PTO's law over the run
-/// of `duration` s and what its meters measured (a tree's run or a hull's; a hull's PTO
-/// metrics are not measured yet, docs/pto.md §4).
+/// of `duration` s and what its meters measured (a tree's run or a hull's).
 pub(super) fn coordinate_summaries(
     coordinates: &[Coordinate],
     laws: &[PtoLaw],
-    (meters, metrics): (&[PowerMeter], Option<&[gyro_engine::pto::PtoMeter]>),
+    (meters, metrics): (&[PowerMeter], &[gyro_engine::pto::PtoMeter]),
     (q, q_dot): (&[f64], &[f64]),
     duration: f64,
 ) -> Vec<CoordinateSummary> {
@@ -728,7 +746,7 @@ pub(super) fn coordinate_summaries(
                     mean_power_w: m.mean_w(),
                     max_power_w: m.max_w(),
                     energy_j: m.energy_j(),
-                    metrics: metrics.map(|m| m[j].metrics()),
+                    metrics: Some(metrics[j].metrics()),
                 }
             }),
         })
@@ -769,7 +787,7 @@ fn summary(p: &TreePlan, r: &TreeReport) -> Summary {
     let coordinates = coordinate_summaries(
         &p.coordinates,
         &p.pto,
-        (&r.meters, Some(&r.metrics)),
+        (&r.meters, &r.metrics),
         ends,
         p.duration,
     );
